@@ -1,0 +1,70 @@
+//! Geometric primitives and their ray intersection. Every intersector returns `None` for NaN or
+//! infinite rays and for a zero direction: each reject test is written so that NaN fails it.
+
+pub mod plane;
+pub mod sphere;
+pub mod triangle;
+
+use crate::real::{Real, V3};
+
+/// A ray in the tracer's local (camera-centred) frame. `dir` is unit length for every ray the
+/// tracer casts; the intersectors do not rely on it.
+#[derive(Debug, Clone, Copy)]
+pub struct Ray {
+    pub origin: V3,
+    pub dir: V3,
+}
+
+/// Where a ray met a primitive, before shading.
+#[derive(Debug, Clone, Copy)]
+pub struct GeomHit {
+    /// Ray parameter of the hit (distance, for a unit direction).
+    pub t: Real,
+    /// The hit point, refined onto the surface where the shape allows it.
+    pub point: V3,
+    /// A per-component bound on the absolute floating-point error of `point`.
+    pub p_error: V3,
+    /// The unit geometric normal on the primitive's front side (outward for thick objects).
+    pub front_normal: V3,
+}
+
+/// One intersectable shape, in local coordinates.
+#[derive(Debug, Clone, Copy)]
+pub enum Shape {
+    Sphere {
+        center: V3,
+        radius: Real,
+    },
+    /// `normal` is unit length and points to the plane's front.
+    Plane {
+        point: V3,
+        normal: V3,
+    },
+    /// Counter-clockwise seen from the front; `normal` is the unit front normal.
+    Triangle {
+        p: [V3; 3],
+        normal: V3,
+    },
+}
+
+/// A shape tagged with the scene object it belongs to.
+#[derive(Debug, Clone, Copy)]
+pub struct Prim {
+    pub shape: Shape,
+    /// Index into the scene's `objects`.
+    pub object: u32,
+    /// Index of the triangle within its mesh or box; `u32::MAX` for non-mesh shapes.
+    pub triangle: u32,
+}
+
+impl Shape {
+    /// The closest hit with `0 < t < t_max`.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, t_max: Real) -> Option<GeomHit> {
+        match *self {
+            Shape::Sphere { center, radius } => sphere::intersect(ray, center, radius, t_max),
+            Shape::Plane { point, normal } => plane::intersect(ray, point, normal, t_max),
+            Shape::Triangle { p, normal } => triangle::intersect(ray, &p, normal, t_max),
+        }
+    }
+}

@@ -1,0 +1,58 @@
+//! Ray–sphere intersection, the numerically stable form of Ray Tracing Gems ch. 7: the
+//! discriminant from the perpendicular distance (no `b² − 4ac` cancellation for small or distant
+//! spheres) and each root from the formula that avoids subtracting nearly equal numbers. The hit
+//! point is projected back onto the sphere, so its error bound is a few ulps of its magnitude.
+
+use super::{GeomHit, Ray};
+use crate::real::{gamma, Real, V3};
+
+pub fn intersect(ray: &Ray, center: V3, radius: Real, t_max: Real) -> Option<GeomHit> {
+    let d = ray.dir;
+    let f = ray.origin - center;
+    let a = d.dot(d);
+    if !(a > 0.0) || !a.is_finite() {
+        return None;
+    }
+    let b_half = -f.dot(d);
+    // Squared distance from the centre to the ray's line, computed from the perpendicular part of f.
+    let perp = f + (b_half / a) * d;
+    let r2 = radius * radius;
+    let disc = r2 - perp.dot(perp);
+    if !(disc >= 0.0) {
+        return None;
+    }
+    let c = f.dot(f) - r2;
+    let q = b_half + (a * disc).sqrt().copysign(b_half);
+    let (mut t0, mut t1) = (c / q, q / a);
+    if t0 > t1 {
+        std::mem::swap(&mut t0, &mut t1);
+    }
+    // The roots carry a rounding error that grows with the distance to the sphere; a root inside
+    // that band cannot be told from 0 and is rejected (pbrt's conservative `t > 0` test).
+    let t_err = gamma(8) * (f.length() + radius) / a.sqrt();
+    let t = if t0 > t_err {
+        t0
+    } else if t1 > t_err {
+        t1
+    } else {
+        return None;
+    };
+    if !(t < t_max) {
+        return None;
+    }
+    let p = ray.origin + t * d;
+    let local = p - center;
+    let len = local.length();
+    if !(len > 0.0) {
+        return None;
+    }
+    let normal = local / len;
+    let point = center + normal * radius;
+    let p_error = gamma(6) * (center.abs() + (normal * radius).abs());
+    Some(GeomHit {
+        t,
+        point,
+        p_error,
+        front_normal: normal,
+    })
+}

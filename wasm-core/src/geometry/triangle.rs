@@ -1,0 +1,110 @@
+//! Watertight ray–triangle intersection (Woop, Benthin and Wald 2013, as in pbrt-v4): the ray is
+//! sheared so it runs along +z, and the edge functions are evaluated on the same sheared vertices
+//! for every triangle sharing an edge, so a ray through a shared edge or vertex can never slip
+//! between two triangles. No epsilon on the determinant; a degenerate triangle (det 0) is never hit,
+//! and the `t > 0` test is conservative by the error bound of pbrt-v4 §6.8.
+
+use super::{GeomHit, Ray};
+use crate::real::{gamma, Real, V3};
+
+#[inline]
+fn permute(v: V3, kx: usize, ky: usize, kz: usize) -> V3 {
+    V3::new(v[kx], v[ky], v[kz])
+}
+
+/// `a*b − c*d` with the product error compensated (Kahan's algorithm via FMA).
+#[inline]
+fn difference_of_products(a: Real, b: Real, c: Real, d: Real) -> Real {
+    let cd = c * d;
+    let err = (-c).mul_add(d, cd);
+    let dop = a.mul_add(b, -cd);
+    dop + err
+}
+
+pub fn intersect(ray: &Ray, p: &[V3; 3], normal: V3, t_max: Real) -> Option<GeomHit> {
+    let d_abs = ray.dir.abs();
+    // Largest component of the direction becomes z; NaN directions fall through to a reject below.
+    let kz = if d_abs.x > d_abs.y {
+        if d_abs.x > d_abs.z {
+            0
+        } else {
+            2
+        }
+    } else if d_abs.y > d_abs.z {
+        1
+    } else {
+        2
+    };
+    let kx = (kz + 1) % 3;
+    let ky = (kx + 1) % 3;
+    let d = permute(ray.dir, kx, ky, kz);
+    let mut p0t = permute(p[0] - ray.origin, kx, ky, kz);
+    let mut p1t = permute(p[1] - ray.origin, kx, ky, kz);
+    let mut p2t = permute(p[2] - ray.origin, kx, ky, kz);
+
+    let sx = -d.x / d.z;
+    let sy = -d.y / d.z;
+    let sz = 1.0 / d.z;
+    p0t.x += sx * p0t.z;
+    p0t.y += sy * p0t.z;
+    p1t.x += sx * p1t.z;
+    p1t.y += sy * p1t.z;
+    p2t.x += sx * p2t.z;
+    p2t.y += sy * p2t.z;
+
+    let mut e0 = difference_of_products(p1t.x, p2t.y, p1t.y, p2t.x);
+    let mut e1 = difference_of_products(p2t.x, p0t.y, p2t.y, p0t.x);
+    let mut e2 = difference_of_products(p0t.x, p1t.y, p0t.y, p1t.x);
+    // On an edge exactly, redo the edge functions in f64 so the sign is exact (pbrt-v4).
+    if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
+        let w = |a: Real, b: Real, c: Real, e: Real| a as f64 * b as f64 - c as f64 * e as f64;
+        e0 = w(p1t.x, p2t.y, p1t.y, p2t.x) as Real;
+        e1 = w(p2t.x, p0t.y, p2t.y, p0t.x) as Real;
+        e2 = w(p0t.x, p1t.y, p0t.y, p1t.x) as Real;
+    }
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return None;
+    }
+    let det = e0 + e1 + e2;
+    if !(det != 0.0) {
+        return None;
+    }
+
+    p0t.z *= sz;
+    p1t.z *= sz;
+    p2t.z *= sz;
+    let t_scaled = e0 * p0t.z + e1 * p1t.z + e2 * p2t.z;
+    if det < 0.0 && !(t_scaled < 0.0 && t_scaled > t_max * det) {
+        return None;
+    }
+    if det > 0.0 && !(t_scaled > 0.0 && t_scaled < t_max * det) {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let (b0, b1, b2) = (e0 * inv_det, e1 * inv_det, e2 * inv_det);
+    let t = t_scaled * inv_det;
+
+    // Conservative t > 0: reject hits closer than the bound on t's rounding error.
+    let max_zt = V3::new(p0t.z, p1t.z, p2t.z).abs().max_element();
+    let delta_z = gamma(3) * max_zt;
+    let max_xt = V3::new(p0t.x, p1t.x, p2t.x).abs().max_element();
+    let max_yt = V3::new(p0t.y, p1t.y, p2t.y).abs().max_element();
+    let delta_x = gamma(5) * (max_xt + max_zt);
+    let delta_y = gamma(5) * (max_yt + max_zt);
+    let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    let max_e = V3::new(e0, e1, e2).abs().max_element();
+    let delta_t =
+        3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
+    if !(t > delta_t) {
+        return None;
+    }
+
+    let point = b0 * p[0] + b1 * p[1] + b2 * p[2];
+    let p_error = gamma(7) * ((b0 * p[0]).abs() + (b1 * p[1]).abs() + (b2 * p[2]).abs());
+    Some(GeomHit {
+        t,
+        point,
+        p_error,
+        front_normal: normal,
+    })
+}

@@ -1,0 +1,184 @@
+//! Render settings: the lecture's stopping conditions (`max_depth`, `min_contribution`), the ray
+//! origin offset (`epsilon` and the method), and switches that turn each shading term off.
+
+use crate::real::Real;
+use crate::scene::reader::{join, Reader};
+use serde::Serialize;
+use serde_json::Value;
+
+/// The deepest recursion a scene may ask for. Each level can double the rays of a pixel, so an
+/// unbounded depth (say 10^9) would hang; 64 is far past any visible change in 8-bit colour.
+pub const MAX_DEPTH_LIMIT: u64 = 64;
+
+/// How a secondary ray's origin is moved off the surface it leaves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OffsetMethod {
+    /// By a bound on the hit point's floating-point error, rounded away from the surface
+    /// (pbrt-v4's `OffsetRayOrigin`): correct at every scene scale.
+    Robust,
+    /// The lecture's method: `epsilon` scene units along the normal.
+    Fixed,
+    /// No offset at all, to show what goes wrong (self-intersection, shadow acne).
+    None,
+}
+
+impl OffsetMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            OffsetMethod::Robust => "robust",
+            OffsetMethod::Fixed => "fixed",
+            OffsetMethod::None => "none",
+        }
+    }
+}
+
+/// Each term of the shading model can be switched off for teaching; a switched-off term casts
+/// no rays (shadows off means every light counts as visible).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct TermSwitches {
+    pub emission: bool,
+    pub ambient: bool,
+    pub diffuse: bool,
+    pub specular: bool,
+    pub shadows: bool,
+    pub reflection: bool,
+    pub transmission: bool,
+}
+
+impl Default for TermSwitches {
+    fn default() -> Self {
+        TermSwitches {
+            emission: true,
+            ambient: true,
+            diffuse: true,
+            specular: true,
+            shadows: true,
+            reflection: true,
+            transmission: true,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RenderOptions {
+    /// Depth of the deepest ray cast: the primary ray is depth 0.
+    pub max_depth: u32,
+    /// A child ray whose largest weight channel is below this is not cast.
+    pub min_contribution: Real,
+    /// The `fixed` offset's length in scene units.
+    pub epsilon: Real,
+    pub offset: OffsetMethod,
+    pub terms: TermSwitches,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            max_depth: 5,
+            min_contribution: 0.004,
+            epsilon: 1e-4,
+            offset: OffsetMethod::Robust,
+            terms: TermSwitches::default(),
+        }
+    }
+}
+
+const RENDER_FIELDS: &[&str] = &[
+    "max_depth",
+    "min_contribution",
+    "epsilon",
+    "offset",
+    "terms",
+];
+const TERM_FIELDS: &[&str] = &[
+    "emission",
+    "ambient",
+    "diffuse",
+    "specular",
+    "shadows",
+    "reflection",
+    "transmission",
+];
+
+impl RenderOptions {
+    /// Applies the fields present in `v` (the scene's `render` object or an override set) on top
+    /// of `self`; an absent field keeps its value. Problems go to `reader` with `path`.
+    pub fn apply(&mut self, reader: &mut Reader, v: &Value, path: &str) {
+        let Some(map) = reader.object(v, path, RENDER_FIELDS) else {
+            return;
+        };
+        if let Some(x) = map.get("max_depth") {
+            if let Some(d) = reader.integer_in(x, &join(path, "max_depth"), 0, MAX_DEPTH_LIMIT) {
+                self.max_depth = d as u32;
+            }
+        }
+        if let Some(x) = map.get("min_contribution") {
+            let p = join(path, "min_contribution");
+            if let Some(c) = reader.number_in(x, &p, 0.0, 1.0, "from 0 to 1") {
+                self.min_contribution = c as Real;
+            }
+        }
+        if let Some(x) = map.get("epsilon") {
+            let p = join(path, "epsilon");
+            if let Some(e) = reader.number_in(x, &p, 0.0, 1e6, "from 0 to 1e6") {
+                self.epsilon = e as Real;
+            }
+        }
+        if let Some(x) = map.get("offset") {
+            let p = join(path, "offset");
+            match reader.string(x, &p) {
+                Some("robust") => self.offset = OffsetMethod::Robust,
+                Some("fixed") => self.offset = OffsetMethod::Fixed,
+                Some("none") => self.offset = OffsetMethod::None,
+                Some(other) => reader.error(
+                    p,
+                    format!("must be \"robust\", \"fixed\" or \"none\", found \"{other}\""),
+                ),
+                None => {}
+            }
+        }
+        if let Some(t) = map.get("terms") {
+            let p = join(path, "terms");
+            if let Some(tm) = reader.object(t, &p, TERM_FIELDS) {
+                let slots: [(&str, &mut bool); 7] = [
+                    ("emission", &mut self.terms.emission),
+                    ("ambient", &mut self.terms.ambient),
+                    ("diffuse", &mut self.terms.diffuse),
+                    ("specular", &mut self.terms.specular),
+                    ("shadows", &mut self.terms.shadows),
+                    ("reflection", &mut self.terms.reflection),
+                    ("transmission", &mut self.terms.transmission),
+                ];
+                for (key, slot) in slots {
+                    if let Some(b) = tm.get(key) {
+                        if let Some(b) = reader.boolean(b, &join(&p, key)) {
+                            *slot = b;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Parses an override set (`{"max_depth": 2, "terms": {"shadows": false}}`) on top of `base`.
+pub fn apply_overrides(
+    base: RenderOptions,
+    json: &str,
+) -> Result<RenderOptions, Vec<crate::diagnostics::Diagnostic>> {
+    let v: Value = serde_json::from_str(json).map_err(|e| {
+        vec![crate::diagnostics::Diagnostic::new(
+            "options",
+            format!("invalid JSON: {e}"),
+        )]
+    })?;
+    let mut reader = Reader::default();
+    let mut opts = base;
+    opts.apply(&mut reader, &v, "");
+    if reader.errors.is_empty() {
+        Ok(opts)
+    } else {
+        Err(reader.errors)
+    }
+}

@@ -1,0 +1,55 @@
+//! The tracer's floating-point precision, chosen at build time.
+//!
+//! The default build traces in `f32` (what the browser build ships); the `f64` cargo feature builds
+//! the identical code in `f64` as the accuracy reference. Everything numeric in the tracer goes
+//! through `Real` and `V3` so the two builds cannot drift apart.
+
+#[cfg(not(feature = "f64"))]
+mod imp {
+    pub type Real = f32;
+    pub type V3 = glam::Vec3;
+}
+#[cfg(feature = "f64")]
+mod imp {
+    pub type Real = f64;
+    pub type V3 = glam::DVec3;
+}
+pub use imp::{Real, V3};
+
+/// World coordinates as read from the scene file (always f64, before re-centring on the camera).
+pub type WorldV3 = glam::DVec3;
+
+/// Unit roundoff `u` of `Real` (half an ulp of 1).
+pub const UNIT_ROUNDOFF: Real = Real::EPSILON * 0.5;
+
+/// `γ(n) = n·u / (1 − n·u)`: the bound on the relative error of `n` chained roundings
+/// (Higham; pbrt-v4 §6.8). Valid for the small `n` used here.
+#[inline]
+pub fn gamma(n: i32) -> Real {
+    let nu = n as Real * UNIT_ROUNDOFF;
+    nu / (1.0 - nu)
+}
+
+/// Converts an f64 world vector to the tracer's precision.
+#[inline]
+pub fn to_v3(v: WorldV3) -> V3 {
+    V3::new(v.x as Real, v.y as Real, v.z as Real)
+}
+
+/// Converts a tracer vector back to f64 (for reports and tree output).
+#[inline]
+pub fn to_world(v: V3) -> WorldV3 {
+    WorldV3::new(v.x as f64, v.y as f64, v.z as f64)
+}
+
+/// The next representable value above `x` (towards +∞). NaN and +∞ are returned unchanged.
+#[inline]
+pub fn next_up(x: Real) -> Real {
+    x.next_up()
+}
+
+/// The next representable value below `x` (towards −∞).
+#[inline]
+pub fn next_down(x: Real) -> Real {
+    x.next_down()
+}

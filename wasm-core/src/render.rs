@@ -1,0 +1,109 @@
+//! Rendering pixels: the primary ray's colour, clamped to [0, 1] and rounded to 8 bits (no gamma,
+//! no tone mapping), and tracing one pixel's tree through the same function.
+
+use crate::camera::Camera;
+use crate::options::RenderOptions;
+use crate::real::V3;
+use crate::recorder::NoRecorder;
+use crate::scene::Scene;
+use crate::stats::RayCounts;
+use crate::tracer::Tracer;
+use crate::tree::{Node, Settings, TreeRecorder};
+
+/// The 8-bit value of a colour channel: clamp to [0, 1], scale by 255, round to nearest.
+/// NaN (which the tracer should never produce) maps to 0 rather than poisoning the image.
+#[inline]
+pub fn to_u8(c: f64) -> u8 {
+    if c.is_nan() {
+        return 0;
+    }
+    (c.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+#[inline]
+pub fn rgb8(c: V3) -> [u8; 3] {
+    [to_u8(c.x as f64), to_u8(c.y as f64), to_u8(c.z as f64)]
+}
+
+/// Renders the tile `[x0, x0+w) × [y0, y0+h)` into `out` (RGBA8, row-major, `w*h*4` bytes).
+/// Preconditions: the tile lies inside the camera's image and `out` has the right length.
+pub fn render_tile(
+    scene: &Scene,
+    opts: &RenderOptions,
+    camera: &Camera,
+    (x0, y0, w, h): (u32, u32, u32, u32),
+    out: &mut [u8],
+) -> RayCounts {
+    let tracer = Tracer::new(scene, opts);
+    let mut counts = RayCounts::default();
+    let mut rec = NoRecorder;
+    for j in 0..h {
+        for i in 0..w {
+            let c = tracer.pixel(camera, x0 + i, y0 + j, &mut rec, &mut counts);
+            let k = ((j * w + i) * 4) as usize;
+            let [r, g, b] = rgb8(c);
+            out[k] = r;
+            out[k + 1] = g;
+            out[k + 2] = b;
+            out[k + 3] = 255;
+        }
+    }
+    counts
+}
+
+/// Renders the whole image of `camera` on `threads` threads (rows interleaved so the threads
+/// share the expensive parts of the image evenly). Returns RGBA8 and the rays cast.
+pub fn render_image(
+    scene: &Scene,
+    opts: &RenderOptions,
+    camera: &Camera,
+    threads: usize,
+) -> (Vec<u8>, RayCounts) {
+    let (w, h) = (camera.spec.width, camera.spec.height);
+    let mut pixels = vec![0u8; (w * h * 4) as usize];
+    let row_bytes = (w * 4) as usize;
+    let threads = threads.clamp(1, h as usize);
+    if threads == 1 {
+        let counts = render_tile(scene, opts, camera, (0, 0, w, h), &mut pixels);
+        return (pixels, counts);
+    }
+    let mut rows: Vec<(usize, &mut [u8])> = pixels.chunks_mut(row_bytes).enumerate().collect();
+    let mut buckets: Vec<Vec<(usize, &mut [u8])>> = (0..threads).map(|_| Vec::new()).collect();
+    for (k, row) in rows.drain(..).enumerate() {
+        buckets[k % threads].push(row);
+    }
+    let mut total = RayCounts::default();
+    std::thread::scope(|s| {
+        let handles: Vec<_> = buckets
+            .into_iter()
+            .map(|bucket| {
+                s.spawn(move || {
+                    let mut counts = RayCounts::default();
+                    for (y, row) in bucket {
+                        let c = render_tile(scene, opts, camera, (0, y as u32, w, 1), row);
+                        counts.add(&c);
+                    }
+                    counts
+                })
+            })
+            .collect();
+        for hd in handles {
+            total.add(&hd.join().expect("render thread panicked"));
+        }
+    });
+    (pixels, total)
+}
+
+/// The ray tree of pixel (x, y), recorded from the same `get_color` the render uses. The root
+/// carries the pixel's 8-bit value as the render computes it.
+pub fn trace_tree(scene: &Scene, opts: &RenderOptions, camera: &Camera, x: u32, y: u32) -> Node {
+    let tracer = Tracer::new(scene, opts);
+    let mut counts = RayCounts::default();
+    let mut rec = TreeRecorder::new(scene);
+    let c = tracer.pixel(camera, x, y, &mut rec, &mut counts);
+    let mut root = rec.into_root();
+    root.pixel = Some([x, y]);
+    root.rgb8 = Some(rgb8(c));
+    root.settings = Some(Settings::from(opts));
+    root
+}

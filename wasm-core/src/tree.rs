@@ -1,0 +1,368 @@
+//! The inspector's recorder: builds a pixel's ray tree, in world coordinates, as the tracer
+//! evaluates it. The JSON it serialises to is documented in `docs/ray-tree.md`.
+
+use crate::geometry::GeomHit;
+use crate::options::RenderOptions;
+use crate::real::{to_world, Real, V3};
+use crate::recorder::{HitEvent, PrunedEvent, RayEvent, Recorder, ShadowEvent, Spawn, Terms};
+use crate::scene::Scene;
+use serde::Serialize;
+
+/// A tree larger than this stops recording (the render is unaffected); the root says so.
+pub const MAX_TREE_NODES: usize = 200_000;
+
+type P3 = [f64; 3];
+
+fn c3(v: V3) -> P3 {
+    to_world(v).to_array()
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RefractionNode {
+    pub beta: f64,
+    pub cos_in: f64,
+    pub sin2_out: f64,
+    pub theta_in_deg: f64,
+    /// `None` under total internal reflection.
+    pub theta_out_deg: Option<f64>,
+    pub tir: bool,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct HitNode {
+    pub t: f64,
+    pub point: P3,
+    /// Unit normal facing the ray's start.
+    pub normal: P3,
+    pub object: usize,
+    pub object_type: &'static str,
+    pub triangle: Option<u32>,
+    pub material: String,
+    pub entering: bool,
+    pub n_in: f64,
+    pub n_out: f64,
+    pub refraction: Option<RefractionNode>,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TermsNode {
+    pub emission: P3,
+    pub ambient: P3,
+    pub diffuse: P3,
+    pub specular: P3,
+    pub reflected: P3,
+    pub transmitted: P3,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Settings {
+    pub max_depth: u32,
+    pub min_contribution: f64,
+    pub epsilon: f64,
+    pub offset: &'static str,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Node {
+    pub kind: &'static str,
+    pub depth: u32,
+    pub origin: P3,
+    pub direction: Option<P3>,
+    pub surface_point: Option<P3>,
+    pub offset: Option<P3>,
+    pub offset_method: Option<&'static str>,
+    pub offset_length: Option<f64>,
+    pub weight: P3,
+    pub hit: Option<HitNode>,
+    pub color: P3,
+    pub terms: Option<TermsNode>,
+    pub pruned: Option<&'static str>,
+    pub children: Vec<Node>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub light: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub blocked: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub light_position: Option<P3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub light_distance: Option<f64>,
+    /// Root only: the pixel, its rendered 8-bit value and the settings that produced the tree.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pixel: Option<[u32; 2]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rgb8: Option<[u8; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub settings: Option<Settings>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truncated: Option<bool>,
+}
+
+impl Node {
+    /// Every node in depth-first order (a node, then its children in order).
+    pub fn walk(&self) -> Vec<&Node> {
+        let mut out = vec![self];
+        for c in &self.children {
+            out.extend(c.walk());
+        }
+        out
+    }
+}
+
+impl Settings {
+    pub fn from(opts: &RenderOptions) -> Settings {
+        Settings {
+            max_depth: opts.max_depth,
+            min_contribution: opts.min_contribution as f64,
+            epsilon: opts.epsilon as f64,
+            offset: opts.offset.name(),
+        }
+    }
+}
+
+pub struct TreeRecorder<'a> {
+    scene: &'a Scene,
+    stack: Vec<Node>,
+    root: Option<Node>,
+    nodes: usize,
+    /// Depth of nested rays not recorded because the tree reached `MAX_TREE_NODES`.
+    skipping: usize,
+    truncated: bool,
+}
+
+impl<'a> TreeRecorder<'a> {
+    pub fn new(scene: &'a Scene) -> Self {
+        TreeRecorder {
+            scene,
+            stack: Vec::new(),
+            root: None,
+            nodes: 0,
+            skipping: 0,
+            truncated: false,
+        }
+    }
+
+    /// The finished tree. Panics if no ray was traced (a programming error).
+    pub fn into_root(self) -> Node {
+        let mut root = self.root.expect("a ray was traced");
+        if self.truncated {
+            root.truncated = Some(true);
+        }
+        root
+    }
+
+    fn world(&self, p: V3) -> P3 {
+        self.scene.to_world_point(p)
+    }
+
+    fn node(
+        &self,
+        kind: &'static str,
+        depth: u32,
+        origin: V3,
+        dir: Option<V3>,
+        spawn: Option<Spawn>,
+        weight: V3,
+    ) -> Node {
+        let (surface_point, offset, method, length) = match spawn {
+            Some(s) => {
+                let off = to_world(origin) - to_world(s.surface_point);
+                (
+                    Some(self.world(s.surface_point)),
+                    Some(off.to_array()),
+                    Some(s.method.name()),
+                    Some(off.length()),
+                )
+            }
+            None => (None, None, None, None),
+        };
+        Node {
+            kind,
+            depth,
+            origin: self.world(origin),
+            direction: dir.map(c3),
+            surface_point,
+            offset,
+            offset_method: method,
+            offset_length: length,
+            weight: c3(weight),
+            hit: None,
+            color: [0.0; 3],
+            terms: None,
+            pruned: None,
+            children: Vec::new(),
+            light: None,
+            blocked: None,
+            light_position: None,
+            light_distance: None,
+            pixel: None,
+            rgb8: None,
+            settings: None,
+            truncated: None,
+        }
+    }
+
+    fn hit_node(
+        &self,
+        hit: &GeomHit,
+        normal: V3,
+        prim: u32,
+        entering: bool,
+        n_in: Real,
+        n_out: Real,
+    ) -> HitNode {
+        let prim = &self.scene.prims[prim as usize];
+        let object = prim.object as usize;
+        let obj = &self.scene.objects[object];
+        HitNode {
+            t: hit.t as f64,
+            point: self.world(hit.point),
+            normal: c3(normal),
+            object,
+            object_type: obj.kind.name(),
+            triangle: (prim.triangle != u32::MAX).then_some(prim.triangle),
+            material: self.scene.material_names[obj.material as usize].clone(),
+            entering,
+            n_in: n_in as f64,
+            n_out: n_out as f64,
+            refraction: None,
+        }
+    }
+
+    /// Adds a finished leaf or subtree under the current ray.
+    fn attach(&mut self, node: Node) {
+        match self.stack.last_mut() {
+            Some(parent) => parent.children.push(node),
+            None => self.root = Some(node),
+        }
+    }
+
+    fn full(&mut self) -> bool {
+        if self.nodes >= MAX_TREE_NODES {
+            self.truncated = true;
+            return true;
+        }
+        self.nodes += 1;
+        false
+    }
+}
+
+impl Recorder for TreeRecorder<'_> {
+    const ENABLED: bool = true;
+
+    fn begin(&mut self, e: &RayEvent) {
+        if self.skipping > 0 || (self.full() && !self.stack.is_empty()) {
+            self.skipping += 1;
+            return;
+        }
+        let node = self.node(
+            e.kind.name(),
+            e.depth,
+            e.origin,
+            Some(e.dir),
+            e.spawn,
+            e.weight,
+        );
+        self.stack.push(node);
+    }
+
+    fn hit(&mut self, e: &HitEvent) {
+        if self.skipping > 0 {
+            return;
+        }
+        let mut h = self.hit_node(&e.hit, e.normal, e.prim, e.entering, e.n_in, e.n_out);
+        h.refraction = e.refraction.map(|r| {
+            let sin_in = (1.0 - (r.cos_in as f64).powi(2)).max(0.0).sqrt();
+            RefractionNode {
+                beta: r.beta as f64,
+                cos_in: r.cos_in as f64,
+                sin2_out: r.sin2_out as f64,
+                theta_in_deg: sin_in.atan2(r.cos_in as f64).to_degrees(),
+                theta_out_deg: r.dir.map(|_| {
+                    (r.sin2_out as f64)
+                        .clamp(0.0, 1.0)
+                        .sqrt()
+                        .asin()
+                        .to_degrees()
+                }),
+                tir: r.dir.is_none(),
+            }
+        });
+        if let Some(top) = self.stack.last_mut() {
+            top.hit = Some(h);
+        }
+    }
+
+    fn shadow(&mut self, e: &ShadowEvent) {
+        if self.skipping > 0 || self.full() {
+            return;
+        }
+        let mut node = self.node(
+            "shadow",
+            e.depth,
+            e.origin,
+            Some(e.dir),
+            Some(e.spawn),
+            V3::ONE,
+        );
+        node.light = Some(e.light);
+        node.blocked = Some(e.blocker.is_some());
+        node.light_position = Some(self.scene.light_positions[e.light]);
+        node.light_distance = Some(e.light_distance as f64);
+        node.color = c3(e.arriving);
+        node.pruned = e.pruned.map(|r| r.name());
+        if e.pruned.is_some() {
+            node.blocked = Some(false);
+        }
+        if let Some((bh, prim)) = &e.blocker {
+            // A blocker's `entering` and normal are as seen from the shadow ray.
+            let entering = e.dir.dot(bh.front_normal) < 0.0;
+            let n = if entering {
+                bh.front_normal
+            } else {
+                -bh.front_normal
+            };
+            let m = &self.scene.materials[self.scene.objects
+                [self.scene.prims[*prim as usize].object as usize]
+                .material as usize];
+            let (n_in, n_out) = if entering { (1.0, m.ior) } else { (m.ior, 1.0) };
+            node.hit = Some(self.hit_node(bh, n, *prim, entering, n_in, n_out));
+        }
+        self.attach(node);
+    }
+
+    fn pruned(&mut self, e: &PrunedEvent) {
+        if self.skipping > 0 || self.full() {
+            return;
+        }
+        let mut node = self.node(
+            e.kind.name(),
+            e.depth,
+            e.origin,
+            e.dir,
+            Some(e.spawn),
+            e.weight,
+        );
+        node.pruned = Some(e.reason.name());
+        self.attach(node);
+    }
+
+    fn end(&mut self, color: V3, terms: Option<&Terms>) {
+        if self.skipping > 0 {
+            self.skipping -= 1;
+            return;
+        }
+        let Some(mut node) = self.stack.pop() else {
+            return;
+        };
+        node.color = c3(color);
+        node.terms = terms.map(|t| TermsNode {
+            emission: c3(t.emission),
+            ambient: c3(t.ambient),
+            diffuse: c3(t.diffuse),
+            specular: c3(t.specular),
+            reflected: c3(t.reflected),
+            transmitted: c3(t.transmitted),
+        });
+        self.attach(node);
+    }
+}
