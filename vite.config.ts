@@ -1,0 +1,35 @@
+import { fileURLToPath } from "node:url";
+import { defineConfig } from "vite";
+
+const repoRoot = fileURLToPath(new URL(".", import.meta.url));
+
+export default defineConfig({
+  root: "web",
+  // Relative base: the built site works from any folder of any static server.
+  base: "./",
+  publicDir: false,
+  build: {
+    outDir: "../dist",
+    emptyOutDir: true,
+    target: "es2022",
+    assetsInlineLimit: 0,
+  },
+  worker: {
+    format: "es",
+  },
+  server: {
+    host: "127.0.0.1",
+    port: 5173,
+    // The lessons live outside web/ (imported at build time).
+    fs: { allow: [repoRoot] },
+  },
+  preview: {
+    host: "127.0.0.1",
+    port: 4173,
+  },
+  test: {
+    root: ".",
+    include: ["web/src/**/*.test.ts"],
+    environment: "node",
+  },
+});
