@@ -19,3 +19,4 @@ pub mod tracer;
 pub mod tree;
 
 pub use session::{validate, Session};
+pub mod self_hit;

@@ -54,6 +54,8 @@ impl PruneReason {
 pub struct Spawn {
     pub surface_point: V3,
     pub method: OffsetMethod,
+    /// The primitive the ray leaves (to recognise a self-intersection).
+    pub prim: u32,
 }
 
 /// A primary, reflected or transmitted ray about to be traced.

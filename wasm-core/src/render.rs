@@ -6,6 +6,7 @@ use crate::options::RenderOptions;
 use crate::real::V3;
 use crate::recorder::NoRecorder;
 use crate::scene::Scene;
+use crate::self_hit::SelfHitRecorder;
 use crate::stats::RayCounts;
 use crate::tracer::Tracer;
 use crate::tree::{Node, Settings, TreeRecorder};
@@ -106,4 +107,24 @@ pub fn trace_tree(scene: &Scene, opts: &RenderOptions, camera: &Camera, x: u32, 
     root.rgb8 = Some(rgb8(c));
     root.settings = Some(Settings::from(opts));
     root
+}
+
+/// For each pixel of the tile, 1 when some ray of its tree self-intersected, else 0 (`out` has
+/// `w*h` bytes). Traced with the same `get_color`, so it marks exactly the pixels that go wrong.
+pub fn self_hit_mask(
+    scene: &Scene,
+    opts: &RenderOptions,
+    camera: &Camera,
+    (x0, y0, w, h): (u32, u32, u32, u32),
+    out: &mut [u8],
+) {
+    let tracer = Tracer::new(scene, opts);
+    let mut counts = RayCounts::default();
+    for j in 0..h {
+        for i in 0..w {
+            let mut rec = SelfHitRecorder::new(scene);
+            tracer.pixel(camera, x0 + i, y0 + j, &mut rec, &mut counts);
+            out[(j * w + i) as usize] = rec.found as u8;
+        }
+    }
 }

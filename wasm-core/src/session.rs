@@ -4,7 +4,7 @@
 use crate::camera::Camera;
 use crate::diagnostics::{Diagnostic, Report};
 use crate::options::{apply_overrides, RenderOptions};
-use crate::render::{render_tile, trace_tree};
+use crate::render::{render_tile, self_hit_mask, trace_tree};
 use crate::scene::parse_camera;
 use crate::scene::{load, Scene};
 use crate::stats::RayCounts;
@@ -72,10 +72,7 @@ impl Session {
     /// RGBA8 of a tile, clipped to the image (a tile past the edge renders only its inside part,
     /// and the returned buffer is for the clipped size).
     pub fn render_tile(&mut self, x: u32, y: u32, w: u32, h: u32) -> Vec<u8> {
-        let x = x.min(self.width());
-        let y = y.min(self.height());
-        let w = w.min(self.width() - x);
-        let h = h.min(self.height() - y);
+        let (x, y, w, h) = self.clip(x, y, w, h);
         let mut out = vec![0u8; (w as usize) * (h as usize) * 4];
         self.last_counts = render_tile(
             &self.scene,
@@ -85,6 +82,26 @@ impl Session {
             &mut out,
         );
         out
+    }
+
+    /// 1 per pixel of the (clipped) tile whose tree has a self-intersection, else 0.
+    pub fn self_hit_mask(&self, x: u32, y: u32, w: u32, h: u32) -> Vec<u8> {
+        let (x, y, w, h) = self.clip(x, y, w, h);
+        let mut out = vec![0u8; (w as usize) * (h as usize)];
+        self_hit_mask(
+            &self.scene,
+            &self.options,
+            &self.camera,
+            (x, y, w, h),
+            &mut out,
+        );
+        out
+    }
+
+    fn clip(&self, x: u32, y: u32, w: u32, h: u32) -> (u32, u32, u32, u32) {
+        let x = x.min(self.width());
+        let y = y.min(self.height());
+        (x, y, w.min(self.width() - x), h.min(self.height() - y))
     }
 
     /// The ray tree of a pixel, or an error naming the coordinate that is out of range.

@@ -10,7 +10,7 @@ use crate::camera::Camera;
 use crate::geometry::Ray;
 use crate::offset::offset_origin;
 use crate::optics::{reflect, refract};
-use crate::options::RenderOptions;
+use crate::options::{OffsetMethod, RenderOptions};
 use crate::real::{Real, V3};
 use crate::recorder::{
     HitEvent, PruneReason, PrunedEvent, RayEvent, RayKind, Recorder, ShadowEvent, Spawn, Terms,
@@ -25,6 +25,9 @@ const SHADOW_STOP_SHORT: Real = 1e-4;
 pub struct Tracer<'a> {
     pub scene: &'a Scene,
     pub opts: &'a RenderOptions,
+    /// Robust offsets pair with conservative `t > 0` tests (pbrt-v4); the lecture's `fixed`
+    /// epsilon and `none` use the plain test, so what they get wrong shows.
+    conservative: bool,
 }
 
 #[inline]
@@ -34,7 +37,11 @@ fn any_positive(c: V3) -> bool {
 
 impl<'a> Tracer<'a> {
     pub fn new(scene: &'a Scene, opts: &'a RenderOptions) -> Self {
-        Tracer { scene, opts }
+        Tracer {
+            scene,
+            opts,
+            conservative: opts.offset == OffsetMethod::Robust,
+        }
     }
 
     /// The colour of pixel (x, y) seen by `camera`, unclamped.
@@ -87,7 +94,9 @@ impl<'a> Tracer<'a> {
                 weight,
             });
         }
-        let Some((hit, prim_index)) = scene.closest_hit(ray, Real::INFINITY) else {
+        let Some((hit, prim_index)) =
+            scene.closest_hit_with(ray, Real::INFINITY, self.conservative)
+        else {
             rec.end(scene.background, None);
             return scene.background;
         };
@@ -118,6 +127,12 @@ impl<'a> Tracer<'a> {
         }
 
         let p = hit.point;
+        // Every secondary ray of this hit leaves from `p`; the record says from where and how.
+        let spawn = Spawn {
+            surface_point: p,
+            method: opts.offset,
+            prim: prim_index,
+        };
         let mut terms = Terms::default();
         if opts.terms.emission {
             terms.emission = m.emission;
@@ -129,10 +144,6 @@ impl<'a> Tracer<'a> {
         let use_specular = opts.terms.specular && any_positive(m.specular);
         if use_diffuse || use_specular {
             let v = -d;
-            let spawn_here = Spawn {
-                surface_point: p,
-                method: opts.offset,
-            };
             let shadow_origin = if opts.terms.shadows {
                 offset_origin(p, hit.p_error, n, opts.offset, opts.epsilon)
             } else {
@@ -151,7 +162,7 @@ impl<'a> Tracer<'a> {
                             depth,
                             origin: shadow_origin,
                             dir: l,
-                            spawn: spawn_here,
+                            spawn,
                             light_distance: dist,
                             blocker: None,
                             arriving: V3::ZERO,
@@ -173,21 +184,21 @@ impl<'a> Tracer<'a> {
                     if R::ENABLED {
                         // The inspector wants the nearest blocker to draw; `blocked` is the same
                         // predicate as the render's any-hit test.
-                        let blocker = scene.closest_hit(&s_ray, t_max);
+                        let blocker = scene.closest_hit_with(&s_ray, t_max, self.conservative);
                         visible = blocker.is_none();
                         rec.shadow(&ShadowEvent {
                             light: i,
                             depth,
                             origin: shadow_origin,
                             dir: s_ray.dir,
-                            spawn: spawn_here,
+                            spawn,
                             light_distance: s_dist,
                             blocker,
                             arriving: if visible { light.color } else { V3::ZERO },
                             pruned: None,
                         });
                     } else {
-                        visible = !scene.any_hit(&s_ray, t_max);
+                        visible = !scene.any_hit_with(&s_ray, t_max, self.conservative);
                     }
                 }
                 if visible {
@@ -208,10 +219,6 @@ impl<'a> Tracer<'a> {
             let w = weight * m.specular;
             let dir = reflect(d, n);
             let origin = offset_origin(p, hit.p_error, n, opts.offset, opts.epsilon);
-            let spawn = Spawn {
-                surface_point: p,
-                method: opts.offset,
-            };
             match self.stop_reason(depth, w) {
                 Some(reason) => {
                     if R::ENABLED {
@@ -246,10 +253,6 @@ impl<'a> Tracer<'a> {
             let w = weight * m.transmission;
             // The transmitted ray leaves on the far side of the surface.
             let origin = offset_origin(p, hit.p_error, -n, opts.offset, opts.epsilon);
-            let spawn = Spawn {
-                surface_point: p,
-                method: opts.offset,
-            };
             let reason = match refr.dir {
                 None => Some(PruneReason::TotalInternalReflection),
                 Some(_) => self.stop_reason(depth, w),

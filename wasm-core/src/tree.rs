@@ -6,6 +6,7 @@ use crate::options::RenderOptions;
 use crate::real::{to_world, Real, V3};
 use crate::recorder::{HitEvent, PrunedEvent, RayEvent, Recorder, ShadowEvent, Spawn, Terms};
 use crate::scene::Scene;
+use crate::self_hit::is_self_hit;
 use serde::Serialize;
 
 /// A tree larger than this stops recording (the render is unaffected); the root says so.
@@ -42,6 +43,8 @@ pub struct HitNode {
     pub n_in: f64,
     pub n_out: f64,
     pub refraction: Option<RefractionNode>,
+    /// The ray found the surface it just left (see `self_hit.rs`): what a too-small offset causes.
+    pub self_hit: bool,
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -122,6 +125,8 @@ impl Settings {
 pub struct TreeRecorder<'a> {
     scene: &'a Scene,
     stack: Vec<Node>,
+    /// Where each ray on `stack` started (None for the primary).
+    spawns: Vec<Option<Spawn>>,
     root: Option<Node>,
     nodes: usize,
     /// Depth of nested rays not recorded because the tree reached `MAX_TREE_NODES`.
@@ -134,6 +139,7 @@ impl<'a> TreeRecorder<'a> {
         TreeRecorder {
             scene,
             stack: Vec::new(),
+            spawns: Vec::new(),
             root: None,
             nodes: 0,
             skipping: 0,
@@ -225,6 +231,7 @@ impl<'a> TreeRecorder<'a> {
             n_in: n_in as f64,
             n_out: n_out as f64,
             refraction: None,
+            self_hit: false,
         }
     }
 
@@ -270,6 +277,9 @@ impl Recorder for TreeRecorder<'_> {
             return;
         }
         let mut h = self.hit_node(&e.hit, e.normal, e.prim, e.entering, e.n_in, e.n_out);
+        if let Some(Some(s)) = self.spawns.last() {
+            h.self_hit = is_self_hit(self.scene, s, e.prim, e.hit.t);
+        }
         h.refraction = e.refraction.map(|r| {
             let sin_in = (1.0 - (r.cos_in as f64).powi(2)).max(0.0).sqrt();
             RefractionNode {
@@ -325,7 +335,9 @@ impl Recorder for TreeRecorder<'_> {
                 [self.scene.prims[*prim as usize].object as usize]
                 .material as usize];
             let (n_in, n_out) = if entering { (1.0, m.ior) } else { (m.ior, 1.0) };
-            node.hit = Some(self.hit_node(bh, n, *prim, entering, n_in, n_out));
+            let mut h = self.hit_node(bh, n, *prim, entering, n_in, n_out);
+            h.self_hit = is_self_hit(self.scene, &e.spawn, *prim, bh.t);
+            node.hit = Some(h);
         }
         self.attach(node);
     }
@@ -354,6 +366,7 @@ impl Recorder for TreeRecorder<'_> {
         let Some(mut node) = self.stack.pop() else {
             return;
         };
+        self.spawns.pop();
         node.color = c3(color);
         node.terms = terms.map(|t| TermsNode {
             emission: c3(t.emission),

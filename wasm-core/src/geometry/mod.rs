@@ -58,13 +58,27 @@ pub struct Prim {
 }
 
 impl Shape {
-    /// The closest hit with `0 < t < t_max`.
+    /// The closest hit with `0 < t < t_max`, where `t > 0` is tested conservatively: a hit
+    /// closer than the bound on t's rounding error is rejected (pbrt-v4).
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: Real) -> Option<GeomHit> {
+        self.intersect_with(ray, t_max, true)
+    }
+
+    /// As `intersect`; with `conservative` false, `t > 0` is tested plainly, as a tracer that
+    /// relies on the lecture's epsilon offset alone does (so its failures can be shown).
+    #[inline]
+    pub fn intersect_with(&self, ray: &Ray, t_max: Real, conservative: bool) -> Option<GeomHit> {
         match *self {
-            Shape::Sphere { center, radius } => sphere::intersect(ray, center, radius, t_max),
-            Shape::Plane { point, normal } => plane::intersect(ray, point, normal, t_max),
-            Shape::Triangle { p, normal } => triangle::intersect(ray, &p, normal, t_max),
+            Shape::Sphere { center, radius } => {
+                sphere::intersect(ray, center, radius, t_max, conservative)
+            }
+            Shape::Plane { point, normal } => {
+                plane::intersect(ray, point, normal, t_max, conservative)
+            }
+            Shape::Triangle { p, normal } => {
+                triangle::intersect(ray, &p, normal, t_max, conservative)
+            }
         }
     }
 }

@@ -4,14 +4,25 @@
 use super::{GeomHit, Ray};
 use crate::real::{gamma, Real, V3};
 
-pub fn intersect(ray: &Ray, point: V3, normal: V3, t_max: Real) -> Option<GeomHit> {
+/// `conservative`: reject hits within t's rounding error of 0 (see `Shape::intersect_with`).
+pub fn intersect(
+    ray: &Ray,
+    point: V3,
+    normal: V3,
+    t_max: Real,
+    conservative: bool,
+) -> Option<GeomHit> {
     let denom = ray.dir.dot(normal);
     // Parallel rays (denom 0) and NaN both fail `!= 0`.
     if !(denom != 0.0) {
         return None;
     }
     let t = (point - ray.origin).dot(normal) / denom;
-    let t_err = gamma(4) * (point.abs() + ray.origin.abs()).dot(normal.abs()) / denom.abs();
+    let t_err = if conservative {
+        gamma(4) * (point.abs() + ray.origin.abs()).dot(normal.abs()) / denom.abs()
+    } else {
+        0.0
+    };
     if !(t > t_err && t < t_max) {
         return None;
     }

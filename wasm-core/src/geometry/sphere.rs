@@ -6,7 +6,14 @@
 use super::{GeomHit, Ray};
 use crate::real::{gamma, Real, V3};
 
-pub fn intersect(ray: &Ray, center: V3, radius: Real, t_max: Real) -> Option<GeomHit> {
+/// `conservative`: reject roots within their rounding error of 0 (see `Shape::intersect_with`).
+pub fn intersect(
+    ray: &Ray,
+    center: V3,
+    radius: Real,
+    t_max: Real,
+    conservative: bool,
+) -> Option<GeomHit> {
     let d = ray.dir;
     let f = ray.origin - center;
     let a = d.dot(d);
@@ -29,7 +36,11 @@ pub fn intersect(ray: &Ray, center: V3, radius: Real, t_max: Real) -> Option<Geo
     }
     // The roots carry a rounding error that grows with the distance to the sphere; a root inside
     // that band cannot be told from 0 and is rejected (pbrt's conservative `t > 0` test).
-    let t_err = gamma(8) * (f.length() + radius) / a.sqrt();
+    let t_err = if conservative {
+        gamma(8) * (f.length() + radius) / a.sqrt()
+    } else {
+        0.0
+    };
     let t = if t0 > t_err {
         t0
     } else if t1 > t_err {

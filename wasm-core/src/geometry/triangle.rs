@@ -21,7 +21,14 @@ fn difference_of_products(a: Real, b: Real, c: Real, d: Real) -> Real {
     dop + err
 }
 
-pub fn intersect(ray: &Ray, p: &[V3; 3], normal: V3, t_max: Real) -> Option<GeomHit> {
+/// `conservative`: reject hits within t's rounding error of 0 (see `Shape::intersect_with`).
+pub fn intersect(
+    ray: &Ray,
+    p: &[V3; 3],
+    normal: V3,
+    t_max: Real,
+    conservative: bool,
+) -> Option<GeomHit> {
     let d_abs = ray.dir.abs();
     // Largest component of the direction becomes z; NaN directions fall through to a reject below.
     let kz = if d_abs.x > d_abs.y {
@@ -85,6 +92,9 @@ pub fn intersect(ray: &Ray, p: &[V3; 3], normal: V3, t_max: Real) -> Option<Geom
     let t = t_scaled * inv_det;
 
     // Conservative t > 0: reject hits closer than the bound on t's rounding error.
+    if !conservative {
+        return (t > 0.0).then(|| hit_at(p, normal, b0, b1, b2, t));
+    }
     let max_zt = V3::new(p0t.z, p1t.z, p2t.z).abs().max_element();
     let delta_z = gamma(3) * max_zt;
     let max_xt = V3::new(p0t.x, p1t.x, p2t.x).abs().max_element();
@@ -99,12 +109,18 @@ pub fn intersect(ray: &Ray, p: &[V3; 3], normal: V3, t_max: Real) -> Option<Geom
         return None;
     }
 
+    Some(hit_at(p, normal, b0, b1, b2, t))
+}
+
+/// The hit point from barycentrics, with pbrt-v4's bound on its error.
+#[inline]
+fn hit_at(p: &[V3; 3], normal: V3, b0: Real, b1: Real, b2: Real, t: Real) -> GeomHit {
     let point = b0 * p[0] + b1 * p[1] + b2 * p[2];
     let p_error = gamma(7) * ((b0 * p[0]).abs() + (b1 * p[1]).abs() + (b2 * p[2]).abs());
-    Some(GeomHit {
+    GeomHit {
         t,
         point,
         p_error,
         front_normal: normal,
-    })
+    }
 }

@@ -142,10 +142,27 @@ impl Scene {
     /// The closest hit with `0 < t < t_max`, and the index of the primitive hit.
     #[inline]
     pub fn closest_hit(&self, ray: &Ray, t_max: Real) -> Option<(GeomHit, u32)> {
+        self.closest_hit_with(ray, t_max, true)
+    }
+
+    /// Whether anything lies on the ray with `0 < t < t_max` (shadow rays; stops at the first).
+    #[inline]
+    pub fn any_hit(&self, ray: &Ray, t_max: Real) -> bool {
+        self.any_hit_with(ray, t_max, true)
+    }
+
+    /// `closest_hit` with the choice of a conservative or a plain `t > 0` test.
+    #[inline]
+    pub fn closest_hit_with(
+        &self,
+        ray: &Ray,
+        t_max: Real,
+        conservative: bool,
+    ) -> Option<(GeomHit, u32)> {
         let mut best: Option<(GeomHit, u32)> = None;
         let mut t_best = t_max;
         for (i, prim) in self.prims.iter().enumerate() {
-            if let Some(h) = prim.shape.intersect(ray, t_best) {
+            if let Some(h) = prim.shape.intersect_with(ray, t_best, conservative) {
                 t_best = h.t;
                 best = Some((h, i as u32));
             }
@@ -153,12 +170,14 @@ impl Scene {
         best
     }
 
-    /// Whether anything lies on the ray with `0 < t < t_max` (shadow rays; stops at the first).
+    /// `any_hit` with the choice of a conservative or a plain `t > 0` test.
     #[inline]
-    pub fn any_hit(&self, ray: &Ray, t_max: Real) -> bool {
-        self.prims
-            .iter()
-            .any(|prim| prim.shape.intersect(ray, t_max).is_some())
+    pub fn any_hit_with(&self, ray: &Ray, t_max: Real, conservative: bool) -> bool {
+        self.prims.iter().any(|prim| {
+            prim.shape
+                .intersect_with(ray, t_max, conservative)
+                .is_some()
+        })
     }
 
     /// Converts a local-frame point to world coordinates (f64).

@@ -65,6 +65,11 @@ impl Tracer {
         self.session.render_tile(x, y, w, h)
     }
 
+    /// One byte per pixel of the tile: 1 where the pixel's ray tree has a self-intersection.
+    pub fn self_hit_mask(&self, x: u32, y: u32, w: u32, h: u32) -> Vec<u8> {
+        self.session.self_hit_mask(x, y, w, h)
+    }
+
     /// `[primary, reflected, transmitted, shadow]` rays cast by the last `render_tile`.
     pub fn last_counts(&self) -> Vec<u32> {
         let c = self.session.last_counts;
