@@ -19,4 +19,5 @@ pub mod tracer;
 pub mod tree;
 
 pub use session::{validate, Session};
+pub mod bench;
 pub mod self_hit;

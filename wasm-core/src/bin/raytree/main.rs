@@ -1,6 +1,8 @@
 //! `raytree`: the native command-line face of the core (stills, trees, tests, benchmarks).
 //! Argument handling and file I/O only; all tracing is in the library.
 
+mod bench;
+
 use raytree::options::apply_overrides;
 use raytree::render::{render_image, trace_tree};
 use raytree::scene::{load, Loaded};
@@ -14,7 +16,9 @@ const USAGE: &str = "usage:
                  [--threads N] [--stats]
   raytree tree SCENE.json --pixel X,Y [--width W] [--height H] [--max-depth N]
                  [--min-contribution X] [--epsilon E] [--offset robust|fixed|none]
-  raytree validate SCENE.json";
+  raytree validate SCENE.json
+  raytree bench SCENE.json... [--size MAX_SIDE] [--runs N] [--threads N] [--max-depth N]
+                 [--with-f64 PATH_TO_F64_RAYTREE] [--reference-png PNG] [--json]";
 
 struct Args {
     command: String,
@@ -214,8 +218,56 @@ fn run(a: Args) -> Result<(), String> {
     Ok(())
 }
 
+/// `raytree bench` takes its own flags (several scenes, grid limits).
+fn parse_bench(argv: &[String]) -> Result<bench::BenchArgs, String> {
+    let mut a = bench::BenchArgs {
+        scenes: Vec::new(),
+        max_side: 192,
+        runs: 3,
+        threads: 1,
+        max_depth: 8,
+        with_f64: None,
+        reference_png: None,
+        json: false,
+    };
+    let mut it = argv.iter();
+    while let Some(arg) = it.next() {
+        let mut value = |flag: &str| it.next().cloned().ok_or(format!("{flag} needs a value"));
+        let whole = |flag: &str, v: String, lo: u64, hi: u64| -> Result<u64, String> {
+            v.parse::<u64>()
+                .ok()
+                .filter(|n| (lo..=hi).contains(n))
+                .ok_or(format!(
+                    "{flag}: '{v}' must be a whole number from {lo} to {hi}"
+                ))
+        };
+        match arg.as_str() {
+            "--size" => a.max_side = whole(arg, value(arg)?, 8, 4096)? as u32,
+            "--runs" => a.runs = whole(arg, value(arg)?, 1, 100)? as usize,
+            "--threads" => a.threads = whole(arg, value(arg)?, 1, 256)? as usize,
+            "--max-depth" => a.max_depth = whole(arg, value(arg)?, 0, 64)? as u32,
+            "--with-f64" => a.with_f64 = Some(value(arg)?),
+            "--reference-png" => a.reference_png = Some(value(arg)?),
+            "--json" => a.json = true,
+            s if s.starts_with('-') => return Err(format!("unknown flag '{s}'")),
+            s => a.scenes.push(s.to_string()),
+        }
+    }
+    Ok(a)
+}
+
 fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args().skip(1).collect();
+    if argv.first().map(|s| s.as_str()) == Some("bench") {
+        let result = parse_bench(&argv[1..]).and_then(bench::run);
+        return match result {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("raytree: {e}\n{USAGE}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     let args = match parse_args(&argv) {
         Ok(a) => a,
         Err(e) => {
