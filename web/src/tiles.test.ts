@@ -17,7 +17,8 @@ describe("makeTiles", () => {
         expect(t.w).toBeGreaterThan(0);
         expect(t.w).toBeLessThanOrEqual(s);
         expect(t.h).toBeLessThanOrEqual(s);
-        for (let y = t.y; y < t.y + t.h; y++) for (let x = t.x; x < t.x + t.w; x++) cover[y * w + x]++;
+        for (let y = t.y; y < t.y + t.h; y++)
+          for (let x = t.x; x < t.x + t.w; x++) cover[y * w + x] = (cover[y * w + x] ?? 0) + 1;
       }
       expect(cover.every((c) => c === 1)).toBe(true);
       expect(tiles.map((t) => t.index)).toEqual(tiles.map((_, i) => i));
@@ -98,7 +99,7 @@ class FakeWorker implements WorkerLike {
     const i = this.posted.findIndex((m) => m.type === "tile");
     if (i < 0) return false;
     const m = this.posted.splice(i, 1)[0];
-    if (!m || m.type !== "tile") return false;
+    if (m?.type !== "tile") return false;
     const rgba = new ArrayBuffer(m.tile.w * m.tile.h * 4);
     new Uint8Array(rgba).fill(m.generation);
     this.reply({ type: "tile", generation: m.generation, tile: m.tile, rgba, counts, ms: 1 });

@@ -58,6 +58,10 @@ export interface SceneInfo {
   lights: { position: Vec3; color: Vec3 }[];
   objects: ObjectInfo[];
   render: RenderSettings;
+  /** The scene's own camera (scene_info's `camera` is the current one, e.g. an inspection camera). */
+  scene_camera?: CameraSpec;
+  terms?: TermSwitches;
+  background?: Vec3;
   bounds_min: Vec3;
   bounds_max: Vec3;
 }

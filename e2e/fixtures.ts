@@ -1,0 +1,56 @@
+// Shared fixture: every test fails on a console error or an uncaught page error.
+import { test as base, expect, type Page } from "@playwright/test";
+
+export const test = base.extend<{ consoleErrors: string[] }>({
+  consoleErrors: [
+    async ({ page }, use) => {
+      const errors: string[] = [];
+      page.on("console", (msg) => {
+        if (msg.type() === "error") errors.push(`console.error: ${msg.text()}`);
+      });
+      page.on("pageerror", (err) => errors.push(`pageerror: ${err.message}`));
+      await use(errors);
+      expect(errors, "console errors / page errors").toEqual([]);
+    },
+    { auto: true },
+  ],
+});
+export { expect };
+
+export interface NodeInfo {
+  kind: string;
+  depth: number;
+  entering: string | null;
+  pruned: string | null;
+  blocked: string | null;
+  id: string;
+}
+
+/** The tree panel's nodes in document (depth-first) order. */
+export async function treeNodes(page: Page): Promise<NodeInfo[]> {
+  return page.locator("[data-testid=ray-tree] [data-testid=ray-node]").evaluateAll((els) =>
+    els.map((e) => ({
+      kind: e.getAttribute("data-kind") ?? "",
+      depth: Number(e.getAttribute("data-depth")),
+      entering: e.getAttribute("data-entering"),
+      pruned: e.getAttribute("data-pruned"),
+      blocked: e.getAttribute("data-blocked"),
+      id: e.getAttribute("data-node-id") ?? "",
+    })),
+  );
+}
+
+export async function waitRendered(page: Page): Promise<void> {
+  await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "done", { timeout: 60_000 });
+}
+
+/** Waits for the tree of pixel x,y traced with options containing `optionsFragment`. */
+export async function waitTree(page: Page, pixel: [number, number], optionsFragment = ""): Promise<void> {
+  const tree = page.getByTestId("ray-tree");
+  await expect(tree).toHaveAttribute("data-tree-state", "ready");
+  await expect(tree).toHaveAttribute("data-pixel", `${pixel[0]},${pixel[1]}`);
+  if (optionsFragment)
+    await expect(tree).toHaveAttribute("data-options", new RegExp(escapeRe(optionsFragment)));
+}
+
+const escapeRe = (s: string) => s.replace(/[.*+?^${}()|[\]\\]/g, "\\$&");

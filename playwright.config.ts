@@ -1,0 +1,39 @@
+import { defineConfig } from "@playwright/test";
+
+const port = 4319;
+
+export default defineConfig({
+  testDir: "e2e",
+  outputDir: "test-results",
+  timeout: 90_000,
+  expect: { timeout: 30_000 },
+  fullyParallel: false,
+  workers: 1,
+  retries: 0,
+  reporter: [["list"]],
+  use: {
+    baseURL: `http://127.0.0.1:${port}/lab/`,
+    browserName: "chromium",
+    viewport: { width: 1440, height: 1000 },
+    launchOptions: {
+      executablePath: process.env.CHROMIUM_PATH ?? "/usr/bin/chromium",
+      args: [
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+      ],
+    },
+    trace: "off",
+    screenshot: "only-on-failure",
+  },
+  webServer: {
+    // Serves the built site (npm test runs `vite build` first) from a sub-folder.
+    command: `node e2e/serve.mjs dist ${port}`,
+    url: `http://127.0.0.1:${port}/lab/`,
+    reuseExistingServer: false,
+    timeout: 30_000,
+  },
+});

@@ -1,0 +1,115 @@
+/// <reference lib="webworker" />
+// A tracer worker: owns one wasm Tracer, renders tiles and traces pixels on request.
+import type { FromWorker, ToWorker } from "./protocol";
+import init, { Tracer } from "./wasm-pkg/raytree_wasm.js";
+import wasmUrl from "./wasm-pkg/raytree_wasm_bg.wasm?url";
+
+declare const self: DedicatedWorkerGlobalScope;
+
+let tracer: Tracer | null = null;
+let sceneId = -1;
+let options = "";
+let camera: string | null = null;
+const ready = init({ module_or_path: wasmUrl });
+
+function send(msg: FromWorker, transfer: Transferable[] = []): void {
+  self.postMessage(msg, transfer);
+}
+
+function errorText(e: unknown): string {
+  if (typeof e === "string") return e;
+  if (e instanceof Error) return e.message;
+  return String(e);
+}
+
+/** Brings the tracer to the requested options and camera (cheap when unchanged). */
+function configure(opts: string | null, cam: string | null | undefined): Tracer {
+  if (!tracer) throw new Error("no scene loaded");
+  if (opts !== null && opts !== options) {
+    tracer.set_options(opts);
+    options = opts;
+  }
+  if (cam !== undefined && cam !== camera) {
+    if (cam === null) tracer.reset_camera();
+    else tracer.set_camera(cam);
+    camera = cam;
+  }
+  return tracer;
+}
+
+async function handle(msg: ToWorker): Promise<void> {
+  await ready;
+  switch (msg.type) {
+    case "load": {
+      try {
+        const t = new Tracer(msg.sceneJson);
+        tracer?.free();
+        tracer = t;
+        sceneId = msg.sceneId;
+        options = "";
+        camera = null;
+        send({ type: "loaded", sceneId, info: t.scene_info(), warnings: t.warnings() });
+      } catch (e) {
+        send({ type: "load-error", sceneId: msg.sceneId, error: errorText(e) });
+      }
+      return;
+    }
+    case "tile": {
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        const t = configure(msg.options, msg.camera);
+        const start = performance.now();
+        const { x, y, w, h } = msg.tile;
+        const pixels = t.render_tile(x, y, w, h);
+        const c = t.last_counts();
+        const ms = performance.now() - start;
+        const rgba = pixels.buffer as ArrayBuffer;
+        send(
+          {
+            type: "tile",
+            generation: msg.generation,
+            tile: msg.tile,
+            rgba,
+            counts: [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0, c[3] ?? 0],
+            ms,
+          },
+          [rgba],
+        );
+      } catch (e) {
+        send({ type: "tile-error", generation: msg.generation, tile: msg.tile, error: errorText(e) });
+      }
+      return;
+    }
+    case "trace": {
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        // A pixel of the image is always traced with the scene's own camera.
+        const t = configure(msg.options, null);
+        send({ type: "trace", requestId: msg.requestId, tree: t.trace_pixel(msg.x, msg.y) });
+      } catch (e) {
+        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
+      }
+      return;
+    }
+    case "info": {
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        const t = configure(null, msg.camera);
+        send({ type: "info", requestId: msg.requestId, info: t.scene_info() });
+      } catch (e) {
+        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
+      }
+      return;
+    }
+  }
+}
+
+// Messages are handled strictly in order (a tile must see the scene loaded before it).
+let chain: Promise<void> = Promise.resolve();
+self.onmessage = (ev: MessageEvent<ToWorker>) => {
+  chain = chain.then(() => handle(ev.data)).catch((e) => send({ type: "fatal", error: errorText(e) }));
+};
+ready.then(
+  () => send({ type: "ready" }),
+  (e) => send({ type: "fatal", error: `could not start the wasm tracer: ${errorText(e)}` }),
+);
