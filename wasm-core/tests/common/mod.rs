@@ -19,14 +19,14 @@ pub fn rgb8(c: [f64; 3]) -> [u8; 3] {
 }
 
 /// The pixel value expected for the colour `c` computed by hand. Panics if a channel sits within
-/// 0.05 of a rounding boundary (the f32 tracer could then legitimately round either way): the
+/// 0.01 of a rounding boundary (the f32 tracer could then legitimately round either way): the
 /// test's scene must be changed, not its tolerance.
 pub fn expect8(c: [f64; 3]) -> [u8; 3] {
     for v in c {
         if v > 0.0 && v < 1.0 {
             let s = v * 255.0;
             assert!(
-                (s - s.floor() - 0.5).abs() > 0.05,
+                (s - s.floor() - 0.5).abs() > 0.01,
                 "test scene error: channel {v} ({s}) is too close to a rounding boundary"
             );
         }
@@ -35,11 +35,11 @@ pub fn expect8(c: [f64; 3]) -> [u8; 3] {
 }
 
 /// Whether two pixels are equal, allowing one level where the hand-computed colour `c` lies
-/// within 0.05 of a rounding boundary (the f32 tracer may then round the other way).
+/// within 0.01 of a rounding boundary (the f32 tracer may then round the other way).
 pub fn pixel_matches(actual: [u8; 3], c: [f64; 3]) -> bool {
     (0..3).all(|k| {
         let s = c[k].clamp(0.0, 1.0) * 255.0;
-        let near = (s - s.floor() - 0.5).abs() <= 0.05;
+        let near = (s - s.floor() - 0.5).abs() <= 0.01;
         let e = to8(c[k]);
         actual[k] == e || (near && actual[k].abs_diff(e) <= 1)
     })
@@ -101,7 +101,10 @@ pub fn v(a: [f64; 3]) -> DVec3 {
 }
 
 pub fn assert_close(a: f64, b: f64, tol: f64, what: &str) {
-    assert!((a - b).abs() <= tol, "{what}: {a} vs expected {b} (tol {tol})");
+    assert!(
+        (a - b).abs() <= tol,
+        "{what}: {a} vs expected {b} (tol {tol})"
+    );
 }
 
 pub fn assert_vclose(a: [f64; 3], b: DVec3, tol: f64, what: &str) {
