@@ -1,11 +1,14 @@
 //! Ray Tree Lab's core: the recursive (Whitted-style) ray tracer of the lecture, with a recorder
 //! that turns any pixel's computation into its ray tree. Pure Rust: no wasm-bindgen, no I/O
-//! beyond what callers pass in. `wasm/` and `src/bin/raytree.rs` are thin layers over it.
+//! beyond what callers pass in. `wasm/` and `src/bin/raytree/` are thin layers over it.
 
+pub mod bench;
+pub mod bvh;
 pub mod camera;
 pub mod diagnostics;
 pub mod geometry;
 pub mod json_locate;
+pub mod meshgen;
 pub mod offset;
 pub mod optics;
 pub mod options;
@@ -13,11 +16,10 @@ pub mod real;
 pub mod recorder;
 pub mod render;
 pub mod scene;
+pub mod self_hit;
 pub mod session;
 pub mod stats;
 pub mod tracer;
 pub mod tree;
 
 pub use session::{validate, Session};
-pub mod bench;
-pub mod self_hit;

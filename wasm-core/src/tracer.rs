@@ -1,10 +1,11 @@
 //! The lecture's recursive ray tracer: `getColor(R, depth, weight)`.
 //!
 //! One function computes a ray's colour, generic over a `Recorder`: the render instantiates it
-//! with `NoRecorder`, the inspector with `TreeRecorder`. Colour of a hit, per channel:
-//! emission + ambient·Ia + Σ_unblocked lights [diffuse·Ii·max(0,N·L) + specular·Ii·max(0,R·V)^n]
-//! + specular·colour(reflected) + transmission·colour(transmitted). A ray kind is cast only
-//! when its coefficient is non-zero and its term is switched on.
+//! with `NoRecorder`, the inspector with `TreeRecorder`. Colour of a hit, per channel: emission,
+//! plus ambient·Ia, plus for each unblocked light diffuse·Ii·max(0,N·L) and
+//! specular·Ii·max(0,R·V)^shininess, plus specular·colour(reflected) and
+//! transmission·colour(transmitted). A ray kind is cast only when its coefficient is non-zero
+//! and its term is switched on.
 
 use crate::camera::Camera;
 use crate::geometry::Ray;

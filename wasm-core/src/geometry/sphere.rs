@@ -51,8 +51,12 @@ pub fn intersect(
     if !(t < t_max) {
         return None;
     }
-    let p = ray.origin + t * d;
-    let local = p - center;
+    // The hit's offset from the centre, as `f + t·d` from the origin's offset `f` (computed once,
+    // with the error of the small numbers near the sphere), not as `(origin + t·d) − center`:
+    // for a sphere far from the local frame's origin that difference of two large coordinates
+    // loses their precision, and for a sphere a few ulps wide (10^-3 at 10^4 in f32) it put the
+    // normal, and so the projected hit point, on the wrong side of the sphere. Hard case 2.
+    let local = f + t * d;
     let len = local.length();
     if !(len > 0.0) {
         return None;

@@ -10,13 +10,18 @@ pub mod mesh_check;
 mod parse;
 pub mod reader;
 
+use crate::bvh::{is_bounded, Bvh};
 use crate::camera::{Camera, CameraSpec};
 use crate::geometry::{GeomHit, Prim, Ray};
 use crate::options::RenderOptions;
 use crate::real::{Real, WorldV3, V3};
 use serde::Serialize;
 
-pub use parse::{load, Loaded, MAX_IMAGE_SIDE};
+pub use parse::{load, load_without_accel, Loaded, MAX_IMAGE_SIDE};
+
+/// Scenes with fewer bounded primitives than this are traced brute force: a BVH would cost more
+/// to traverse than it saves.
+pub const BVH_MIN_PRIMS: usize = 16;
 
 /// Parses a camera object on its own (an inspection camera), with errors under `camera`.
 pub fn parse_camera(json: &str) -> Result<CameraSpec, Vec<crate::diagnostics::Diagnostic>> {
@@ -127,6 +132,10 @@ pub struct Scene {
     pub objects: Vec<Object>,
     pub object_info: Vec<ObjectInfo>,
     pub prims: Vec<Prim>,
+    /// The hierarchy over the bounded primitives, when there are enough of them to pay for it.
+    pub bvh: Option<Bvh>,
+    /// Primitives outside the BVH (planes, or all of them without one), tested one by one.
+    pub loose: Vec<u32>,
     pub render: RenderOptions,
     /// World-space bounds of the bounded geometry, eye and lights (planes are unbounded).
     pub bounds_min: [f64; 3],
@@ -151,6 +160,28 @@ impl Scene {
         self.any_hit_with(ray, t_max, true)
     }
 
+    /// Builds (or drops) the BVH according to the primitive count.
+    pub fn build_accel(&mut self) {
+        let bounded = self.prims.iter().filter(|p| is_bounded(&p.shape)).count();
+        if bounded >= BVH_MIN_PRIMS {
+            self.bvh = Some(Bvh::build(&self.prims));
+            self.loose = (0..self.prims.len() as u32)
+                .filter(|&i| !is_bounded(&self.prims[i as usize].shape))
+                .collect();
+        } else {
+            self.bvh = None;
+            self.loose = (0..self.prims.len() as u32).collect();
+        }
+    }
+
+    /// "bvh" or "none", and the BVH's node count.
+    pub fn accel_info(&self) -> (&'static str, usize) {
+        match &self.bvh {
+            Some(b) => ("bvh", b.node_count()),
+            None => ("none", 0),
+        }
+    }
+
     /// `closest_hit` with the choice of a conservative or a plain `t > 0` test.
     #[inline]
     pub fn closest_hit_with(
@@ -161,10 +192,18 @@ impl Scene {
     ) -> Option<(GeomHit, u32)> {
         let mut best: Option<(GeomHit, u32)> = None;
         let mut t_best = t_max;
-        for (i, prim) in self.prims.iter().enumerate() {
-            if let Some(h) = prim.shape.intersect_with(ray, t_best, conservative) {
+        for &i in &self.loose {
+            if let Some(h) = self.prims[i as usize]
+                .shape
+                .intersect_with(ray, t_best, conservative)
+            {
                 t_best = h.t;
-                best = Some((h, i as u32));
+                best = Some((h, i));
+            }
+        }
+        if let Some(bvh) = &self.bvh {
+            if let Some(hit) = bvh.closest_hit(&self.prims, ray, t_best, conservative) {
+                best = Some(hit);
             }
         }
         best
@@ -173,11 +212,15 @@ impl Scene {
     /// `any_hit` with the choice of a conservative or a plain `t > 0` test.
     #[inline]
     pub fn any_hit_with(&self, ray: &Ray, t_max: Real, conservative: bool) -> bool {
-        self.prims.iter().any(|prim| {
-            prim.shape
+        self.loose.iter().any(|&i| {
+            self.prims[i as usize]
+                .shape
                 .intersect_with(ray, t_max, conservative)
                 .is_some()
-        })
+        }) || self
+            .bvh
+            .as_ref()
+            .is_some_and(|b| b.any_hit(&self.prims, ray, t_max, conservative))
     }
 
     /// Converts a local-frame point to world coordinates (f64).

@@ -25,8 +25,17 @@ pub struct Loaded {
     pub warnings: Vec<Diagnostic>,
 }
 
-/// Parses and validates scene JSON. On failure the report lists every error found.
+/// Parses and validates scene JSON and builds its acceleration structure. On failure the report
+/// lists every error found.
 pub fn load(src: &str) -> Result<Loaded, Report> {
+    let mut loaded = load_without_accel(src)?;
+    loaded.scene.build_accel();
+    Ok(loaded)
+}
+
+/// `load` without the BVH build (the scene then traces brute force until `build_accel`), so
+/// that a caller can time the build on its own.
+pub fn load_without_accel(src: &str) -> Result<Loaded, Report> {
     let value: Value = match serde_json::from_str(src) {
         Ok(v) => v,
         Err(e) => {
@@ -380,7 +389,9 @@ fn build(reader: &mut Reader, v: &Value) -> Option<Scene> {
         material_names,
         objects: b.objects,
         object_info: b.info,
+        loose: (0..b.prims.len() as u32).collect(),
         prims: b.prims,
+        bvh: None,
         render,
         bounds_min: b.lo.to_array(),
         bounds_max: b.hi.to_array(),

@@ -2,10 +2,11 @@
 //! Argument handling and file I/O only; all tracing is in the library.
 
 mod bench;
+mod generate;
 
 use raytree::options::apply_overrides;
 use raytree::render::{render_image, trace_tree};
-use raytree::scene::{load, Loaded};
+use raytree::scene::{load_without_accel, Loaded};
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -17,6 +18,7 @@ const USAGE: &str = "usage:
   raytree tree SCENE.json --pixel X,Y [--width W] [--height H] [--max-depth N]
                  [--min-contribution X] [--epsilon E] [--offset robust|fixed|none]
   raytree validate SCENE.json
+  raytree generate spheres|icosphere|torus [--size N] -o SCENE.json
   raytree bench SCENE.json... [--size MAX_SIDE] [--runs N] [--threads N] [--max-depth N]
                  [--with-f64 PATH_TO_F64_RAYTREE] [--reference-png PNG] [--json]";
 
@@ -125,7 +127,8 @@ fn parse_args(argv: &[String]) -> Result<Args, String> {
 }
 
 /// Loads the scene with the size flags applied to its camera (validated like the file's own).
-fn load_scene(a: &Args) -> Result<Loaded, String> {
+/// Also returns the acceleration build time in milliseconds.
+fn load_scene(a: &Args) -> Result<(Loaded, f64), String> {
     let text = std::fs::read_to_string(&a.scene).map_err(|e| format!("{}: {e}", a.scene))?;
     let text = if a.width.is_some() || a.height.is_some() {
         let mut v: serde_json::Value =
@@ -142,10 +145,13 @@ fn load_scene(a: &Args) -> Result<Loaded, String> {
     } else {
         text
     };
-    load(&text).map_err(|report| {
+    let mut loaded = load_without_accel(&text).map_err(|report| {
         let lines: Vec<String> = report.errors.iter().map(|d| format!("  {d}")).collect();
         format!("{}: invalid scene:\n{}", a.scene, lines.join("\n"))
-    })
+    })?;
+    let start = Instant::now();
+    loaded.scene.build_accel();
+    Ok((loaded, start.elapsed().as_secs_f64() * 1e3))
 }
 
 fn write_png(path: &str, w: u32, h: u32, rgba: &[u8]) -> Result<(), String> {
@@ -160,7 +166,7 @@ fn write_png(path: &str, w: u32, h: u32, rgba: &[u8]) -> Result<(), String> {
 }
 
 fn run(a: Args) -> Result<(), String> {
-    let loaded = load_scene(&a)?;
+    let (loaded, accel_ms) = load_scene(&a)?;
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
     }
@@ -198,6 +204,8 @@ fn run(a: Args) -> Result<(), String> {
                     "threads": threads,
                     "precision": if cfg!(feature = "f64") { "f64" } else { "f32" },
                     "offset": opts.offset.name(),
+                    "acceleration": {"kind": scene.accel_info().0, "nodes": scene.accel_info().1,
+                                     "build_ms": accel_ms, "primitives": scene.prims.len()},
                 });
                 println!("{stats}");
             }
@@ -216,6 +224,31 @@ fn run(a: Args) -> Result<(), String> {
         _ => unreachable!("parse_args accepts only known commands"),
     }
     Ok(())
+}
+
+fn run_generate(argv: &[String]) -> Result<(), String> {
+    let mut kind = None;
+    let mut size = None;
+    let mut output = None;
+    let mut it = argv.iter();
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "--size" => {
+                let v = it.next().ok_or("--size needs a value")?;
+                size = Some(
+                    v.parse::<u32>()
+                        .map_err(|_| format!("--size: '{v}' is not a whole number"))?,
+                );
+            }
+            "-o" | "--output" => output = Some(it.next().ok_or("-o needs a value")?.clone()),
+            s if s.starts_with('-') => return Err(format!("unknown flag '{s}'")),
+            s => kind = Some(s.to_string()),
+        }
+    }
+    let kind = kind.ok_or(format!("generate needs a kind ({})", generate::KINDS))?;
+    let output = output.ok_or("generate needs -o SCENE.json")?;
+    let scene = generate::generate(&kind, size)?;
+    std::fs::write(&output, scene.to_string()).map_err(|e| format!("{output}: {e}"))
 }
 
 /// `raytree bench` takes its own flags (several scenes, grid limits).
@@ -258,6 +291,15 @@ fn parse_bench(argv: &[String]) -> Result<bench::BenchArgs, String> {
 
 fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args().skip(1).collect();
+    if argv.first().map(|s| s.as_str()) == Some("generate") {
+        return match run_generate(&argv[1..]) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("raytree: {e}\n{USAGE}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     if argv.first().map(|s| s.as_str()) == Some("bench") {
         let result = parse_bench(&argv[1..]).and_then(bench::run);
         return match result {

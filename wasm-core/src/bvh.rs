@@ -1,0 +1,408 @@
+//! A bounding volume hierarchy over the scene's bounded primitives: binned SAH build, nodes
+//! flattened depth-first (left child next to its parent), ordered traversal with early exit for
+//! closest hits and any-hit traversal for shadow rays. Planes are unbounded and stay outside it.
+
+use crate::geometry::{GeomHit, Prim, Ray, Shape};
+use crate::real::{gamma, Real, V3};
+
+/// Primitives per leaf at most; and the bin count of the SAH sweep.
+const MAX_LEAF: usize = 4;
+const BINS: usize = 12;
+/// Below this depth, splits are by median count: with at most 2^22 primitives the tree then stays
+/// under 40 + 22 levels, inside the fixed traversal stack of `STACK` entries.
+const MEDIAN_BELOW_DEPTH: usize = 40;
+const STACK: usize = 64;
+
+#[derive(Debug, Clone, Copy)]
+struct Aabb {
+    min: V3,
+    max: V3,
+}
+
+impl Aabb {
+    const EMPTY: Aabb = Aabb {
+        min: V3::splat(Real::INFINITY),
+        max: V3::splat(Real::NEG_INFINITY),
+    };
+
+    fn grow(&mut self, o: &Aabb) {
+        self.min = self.min.min(o.min);
+        self.max = self.max.max(o.max);
+    }
+
+    fn grow_point(&mut self, p: V3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+
+    fn area(&self) -> Real {
+        let d = self.max - self.min;
+        if d.x < 0.0 {
+            return 0.0;
+        }
+        2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+    }
+}
+
+/// A flattened node. `count > 0`: a leaf of `count` primitives from `first`. Otherwise an
+/// interior node whose left child is the next node and whose right child is `first`.
+#[derive(Debug, Clone, Copy)]
+pub struct Node {
+    min: V3,
+    max: V3,
+    first: u32,
+    count: u16,
+    axis: u16,
+}
+
+#[derive(Debug, Clone)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+    /// Indices into the scene's `prims`, in leaf order.
+    order: Vec<u32>,
+}
+
+/// The bounds of a bounded primitive; `None` for planes.
+fn bounds(shape: &Shape) -> Option<Aabb> {
+    match *shape {
+        Shape::Sphere { center, radius } => Some(Aabb {
+            min: center - V3::splat(radius),
+            max: center + V3::splat(radius),
+        }),
+        Shape::Triangle { p, .. } => Some(Aabb {
+            min: p[0].min(p[1]).min(p[2]),
+            max: p[0].max(p[1]).max(p[2]),
+        }),
+        Shape::Plane { .. } => None,
+    }
+}
+
+pub fn is_bounded(shape: &Shape) -> bool {
+    bounds(shape).is_some()
+}
+
+struct Item {
+    bounds: Aabb,
+    centroid: V3,
+    prim: u32,
+}
+
+impl Bvh {
+    /// Builds over the bounded primitives among `prims` (the caller keeps the unbounded ones).
+    pub fn build(prims: &[Prim]) -> Bvh {
+        let mut items: Vec<Item> = prims
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| {
+                bounds(&p.shape).map(|b| Item {
+                    bounds: b,
+                    centroid: 0.5 * (b.min + b.max),
+                    prim: i as u32,
+                })
+            })
+            .collect();
+        let mut bvh = Bvh {
+            nodes: Vec::with_capacity(2 * items.len() / MAX_LEAF + 1),
+            order: Vec::with_capacity(items.len()),
+        };
+        if !items.is_empty() {
+            let n = items.len();
+            bvh.build_range(&mut items, 0, n, 0);
+        }
+        bvh
+    }
+
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Builds the subtree of `items[lo..hi]` at `depth`; returns its node index.
+    fn build_range(&mut self, items: &mut [Item], lo: usize, hi: usize, depth: usize) -> usize {
+        let mut b = Aabb::EMPTY;
+        let mut cb = Aabb::EMPTY;
+        for it in &items[lo..hi] {
+            b.grow(&it.bounds);
+            cb.grow_point(it.centroid);
+        }
+        let index = self.nodes.len();
+        self.nodes.push(Node {
+            min: b.min,
+            max: b.max,
+            first: 0,
+            count: 0,
+            axis: 0,
+        });
+        let n = hi - lo;
+        let extent = cb.max - cb.min;
+        let axis = if extent.x >= extent.y && extent.x >= extent.z {
+            0
+        } else if extent.y >= extent.z {
+            1
+        } else {
+            2
+        };
+        let split = if n <= MAX_LEAF {
+            None
+        } else if !(extent[axis] > 0.0) || depth >= MEDIAN_BELOW_DEPTH {
+            // Coincident centroids, or a lopsided tree: halve by count, which bounds the depth
+            // (and so the traversal stack) by log2 of the primitive count.
+            items[lo..hi].select_nth_unstable_by(n / 2, |a, b| {
+                a.centroid[axis].total_cmp(&b.centroid[axis])
+            });
+            Some(lo + n / 2)
+        } else {
+            self.sah_split(&mut items[lo..hi], axis, cb, b.area())
+                .map(|m| lo + m)
+        };
+        match split {
+            None => {
+                self.nodes[index].first = self.order.len() as u32;
+                self.nodes[index].count = n as u16;
+                self.order.extend(items[lo..hi].iter().map(|it| it.prim));
+            }
+            Some(mid) => {
+                self.build_range(items, lo, mid, depth + 1);
+                let right = self.build_range(items, mid, hi, depth + 1);
+                self.nodes[index].first = right as u32;
+                self.nodes[index].axis = axis as u16;
+            }
+        }
+        index
+    }
+
+    /// Partitions `items` at the cheapest of the binned SAH candidates along `axis`; returns the
+    /// split position, or `None` when a leaf is cheaper (and small enough to be one).
+    fn sah_split(&self, items: &mut [Item], axis: usize, cb: Aabb, area: Real) -> Option<usize> {
+        let lo = cb.min[axis];
+        let scale = BINS as Real / (cb.max[axis] - lo);
+        let bin_of = |c: V3| (((c[axis] - lo) * scale) as usize).min(BINS - 1);
+        let mut counts = [0usize; BINS];
+        let mut boxes = [Aabb::EMPTY; BINS];
+        for it in items.iter() {
+            let k = bin_of(it.centroid);
+            counts[k] += 1;
+            boxes[k].grow(&it.bounds);
+        }
+        // Sweep from the right to get the cost of every split plane in one pass each way.
+        let mut right_area = [0.0; BINS];
+        let mut right_count = [0usize; BINS];
+        let mut acc = Aabb::EMPTY;
+        let mut cnt = 0;
+        for k in (1..BINS).rev() {
+            acc.grow(&boxes[k]);
+            cnt += counts[k];
+            right_area[k] = acc.area();
+            right_count[k] = cnt;
+        }
+        let mut best = (Real::INFINITY, 0usize);
+        let mut acc = Aabb::EMPTY;
+        let mut cnt = 0;
+        for k in 1..BINS {
+            acc.grow(&boxes[k - 1]);
+            cnt += counts[k - 1];
+            if cnt == 0 || right_count[k] == 0 {
+                continue;
+            }
+            let cost = acc.area() * cnt as Real + right_area[k] * right_count[k] as Real;
+            if cost < best.0 {
+                best = (cost, k);
+            }
+        }
+        let n = items.len();
+        // Traversal cost 1 against intersection cost 1 per primitive, relative to the node's area.
+        let split_cost = 0.5 + best.0 / area.max(Real::MIN_POSITIVE);
+        if best.1 == 0 || (split_cost >= n as Real && n <= MAX_LEAF * 4) {
+            return None;
+        }
+        let mut mid = 0;
+        for i in 0..n {
+            if bin_of(items[i].centroid) < best.1 {
+                items.swap(i, mid);
+                mid += 1;
+            }
+        }
+        Some(mid)
+    }
+
+    /// Slab test against the node's box, widened by 2γ(3) so a hit on the box boundary is never
+    /// lost to rounding (pbrt-v4). NaN comparisons fail, so a NaN ray visits nothing.
+    #[inline]
+    fn enter(node: &Node, origin: V3, inv_dir: V3, t_max: Real) -> Option<Real> {
+        let t0 = (node.min - origin) * inv_dir;
+        let t1 = (node.max - origin) * inv_dir;
+        let near = t0.min(t1);
+        let far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
+        let t_near = near.max_element().max(0.0);
+        let t_far = far.min_element().min(t_max);
+        (t_near <= t_far).then_some(t_near)
+    }
+
+    /// The closest hit among the BVH's primitives with `t < t_max`.
+    #[inline]
+    pub fn closest_hit(
+        &self,
+        prims: &[Prim],
+        ray: &Ray,
+        t_max: Real,
+        conservative: bool,
+    ) -> Option<(GeomHit, u32)> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let inv_dir = V3::ONE / ray.dir;
+        let neg = [ray.dir.x < 0.0, ray.dir.y < 0.0, ray.dir.z < 0.0];
+        let mut best: Option<(GeomHit, u32)> = None;
+        let mut t_best = t_max;
+        let mut stack = [0u32; STACK];
+        let mut sp = 0usize;
+        let mut index = 0usize;
+        loop {
+            let node = &self.nodes[index];
+            if Self::enter(node, ray.origin, inv_dir, t_best).is_some() {
+                if node.count > 0 {
+                    let first = node.first as usize;
+                    for &pi in &self.order[first..first + node.count as usize] {
+                        if let Some(h) =
+                            prims[pi as usize]
+                                .shape
+                                .intersect_with(ray, t_best, conservative)
+                        {
+                            t_best = h.t;
+                            best = Some((h, pi));
+                        }
+                    }
+                } else {
+                    // Visit the child on the ray's near side first.
+                    let (near, far) = if neg[node.axis as usize] {
+                        (node.first as usize, index + 1)
+                    } else {
+                        (index + 1, node.first as usize)
+                    };
+                    stack[sp] = far as u32;
+                    sp += 1;
+                    index = near;
+                    continue;
+                }
+            }
+            if sp == 0 {
+                break;
+            }
+            sp -= 1;
+            index = stack[sp] as usize;
+        }
+        best
+    }
+
+    /// Whether any BVH primitive lies on the ray with `t < t_max`; stops at the first found.
+    #[inline]
+    pub fn any_hit(&self, prims: &[Prim], ray: &Ray, t_max: Real, conservative: bool) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let inv_dir = V3::ONE / ray.dir;
+        let mut stack = [0u32; STACK];
+        let mut sp = 0usize;
+        let mut index = 0usize;
+        loop {
+            let node = &self.nodes[index];
+            if Self::enter(node, ray.origin, inv_dir, t_max).is_some() {
+                if node.count > 0 {
+                    let first = node.first as usize;
+                    for &pi in &self.order[first..first + node.count as usize] {
+                        if prims[pi as usize]
+                            .shape
+                            .intersect_with(ray, t_max, conservative)
+                            .is_some()
+                        {
+                            return true;
+                        }
+                    }
+                } else {
+                    stack[sp] = node.first;
+                    sp += 1;
+                    index += 1;
+                    continue;
+                }
+            }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            index = stack[sp] as usize;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::geometry::Ray;
+    use crate::meshgen::{icosphere, torus};
+    use crate::real::{Real, V3};
+    use crate::scene::load;
+
+    fn scene_json() -> String {
+        let (p, t) = icosphere(3, [0.0, 0.0, 0.0], 1.0);
+        let (p2, t2) = torus([2.5, 0.0, 0.0], 1.0, 0.3, 32, 12);
+        let spheres: Vec<String> = (0..40)
+            .map(|i| {
+                let a = i as f64 * 0.7;
+                format!(
+                    r#"{{"type":"sphere","center":[{},{},{}],"radius":0.2,"material":"m"}}"#,
+                    3.0 * a.cos(),
+                    (i % 5) as f64 - 2.0,
+                    3.0 * a.sin()
+                )
+            })
+            .collect();
+        format!(
+            r#"{{"camera":{{"eye":[0,0,8],"target":[0,0,0],"up":[0,1,0],"fov_y_deg":40,"width":8,"height":8}},
+            "materials":{{"m":{{"diffuse":0.5}}}},
+            "objects":[{{"type":"mesh","positions":{},"triangles":{},"material":"m"}},
+                       {{"type":"mesh","positions":{},"triangles":{},"material":"m"}},
+                       {{"type":"plane","point":[0,-3,0],"normal":[0,1,0],"material":"m"}},{}]}}"#,
+            serde_json::to_string(&p).unwrap(),
+            serde_json::to_string(&t).unwrap(),
+            serde_json::to_string(&p2).unwrap(),
+            serde_json::to_string(&t2).unwrap(),
+            spheres.join(",")
+        )
+    }
+
+    /// The BVH must give exactly the brute-force answer: same primitive, same t, same any-hit.
+    #[test]
+    fn bvh_agrees_with_brute_force_on_random_rays() {
+        let mut scene = load(&scene_json()).unwrap().scene;
+        assert!(scene.bvh.is_some(), "this scene is large enough for a BVH");
+        let with_bvh = scene.clone();
+        scene.bvh = None;
+        scene.loose = (0..scene.prims.len() as u32).collect();
+        let mut state = 0x9E3779B97F4A7C15u64;
+        let mut rnd = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut hits = 0;
+        for _ in 0..20_000 {
+            let o =
+                V3::new(rnd() as Real, rnd() as Real, rnd() as Real) * 6.0 - V3::new(0.0, 0.0, 8.0);
+            let d = V3::new(rnd() as Real, rnd() as Real, rnd() as Real).normalize();
+            let ray = Ray { origin: o, dir: d };
+            let a = scene.closest_hit(&ray, Real::INFINITY);
+            let b = with_bvh.closest_hit(&ray, Real::INFINITY);
+            assert_eq!(
+                a.map(|h| (h.1, h.0.t)),
+                b.map(|h| (h.1, h.0.t)),
+                "ray {ray:?}"
+            );
+            assert_eq!(
+                scene.any_hit(&ray, 5.0),
+                with_bvh.any_hit(&ray, 5.0),
+                "ray {ray:?}"
+            );
+            hits += a.is_some() as usize;
+        }
+        assert!(hits > 2_000, "too few hits ({hits}) to test anything");
+    }
+}
