@@ -13,13 +13,28 @@ pub fn intersect(
     conservative: bool,
 ) -> Option<GeomHit> {
     let denom = ray.dir.dot(normal);
-    // Parallel rays (denom 0) and NaN both fail `!= 0`.
-    if !(denom != 0.0) {
+    // Parallel rays (denom 0) and NaN both fail `!= 0`. The conservative test also asks that
+    // the sign of `d·n` be certain, i.e. that it exceed its rounding error (two products and two
+    // sums): below that the ray is parallel as far as the arithmetic can tell, and a wrong sign
+    // turns a ray leaving the plane at grazing into a far-away hit of the same plane.
+    let denom_floor = if conservative {
+        gamma(3) * ray.dir.abs().dot(normal.abs())
+    } else {
+        0.0
+    };
+    if !(denom != 0.0 && denom.abs() > denom_floor) {
         return None;
     }
-    let t = (point - ray.origin).dot(normal) / denom;
+    let a = point - ray.origin;
+    let t = a.dot(normal) / denom;
+    // The numerator's rounding error is bounded by the terms it sums, |(point − origin)ᵢ·nᵢ|
+    // (one rounded subtraction, one product, two sums: γ(4); γ(5) allows for the rounded |aᵢ|),
+    // so a `t` above that bound has the right sign. The bound used to be
+    // γ(4)·(|point| + |origin|)·|n|, proportional to the absolute coordinates: far from the local
+    // frame's origin (10^4 in f32) it rejected true hits up to ~0.02/|cos| away, so rays starting
+    // near a plane passed through it (hard case 2: plane 10^-3 and 1 at 10^4).
     let t_err = if conservative {
-        gamma(4) * (point.abs() + ray.origin.abs()).dot(normal.abs()) / denom.abs()
+        gamma(5) * a.abs().dot(normal.abs()) / denom.abs()
     } else {
         0.0
     };

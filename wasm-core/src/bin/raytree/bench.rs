@@ -147,46 +147,53 @@ fn bench_scene(
         .parent()
         .and_then(|p| p.file_name())
         .map_or(path.to_string(), |n| n.to_string_lossy().into_owned());
-    let mut rows = Vec::new();
+    // The grid, plus the reference's own settings (robust, depth 32, no cutoff): in the f32 build
+    // that row is the pure f32-against-f64 error.
+    let mut settings = Vec::new();
     for offset in OFFSETS {
         for max_depth in 0..=a.max_depth {
             for min_contribution in MIN_CONTRIBUTIONS {
-                let opts = RenderOptions {
-                    max_depth,
-                    min_contribution: min_contribution as raytree::real::Real,
-                    offset,
-                    ..scene.render
-                };
-                let mut times = Vec::with_capacity(a.runs);
-                let mut last = None;
-                for _ in 0..a.runs {
-                    let start = Instant::now();
-                    let r = render_image(&scene, &opts, &scene.camera, a.threads);
-                    times.push(start.elapsed().as_secs_f64());
-                    last = Some(r);
-                }
-                let (rgba, counts) = last.expect("runs ≥ 1");
-                let seconds = median(&mut times);
-                let err: ImageError = image_error(&rgba, reference);
-                rows.push(Row {
-                    scene: name.clone(),
-                    width: scene.camera.spec.width,
-                    height: scene.camera.spec.height,
-                    precision: precision().into(),
-                    offset: offset.name().into(),
-                    max_depth,
-                    min_contribution,
-                    ms: seconds * 1e3,
-                    rays: counts.into(),
-                    mrays_per_s: counts.total() as f64 / seconds.max(1e-9) / 1e6,
-                    max_diff: err.max_diff,
-                    rmse: err.rmse,
-                    share_over_one: err.share_over_one,
-                    pareto: false,
-                    reference: reference_name.into(),
-                });
+                settings.push((offset, max_depth, min_contribution));
             }
         }
+    }
+    settings.push((OffsetMethod::Robust, 32, 0.0));
+    let mut rows = Vec::new();
+    for (offset, max_depth, min_contribution) in settings {
+        let opts = RenderOptions {
+            max_depth,
+            min_contribution: min_contribution as raytree::real::Real,
+            offset,
+            ..scene.render
+        };
+        let mut times = Vec::with_capacity(a.runs);
+        let mut last = None;
+        for _ in 0..a.runs {
+            let start = Instant::now();
+            let r = render_image(&scene, &opts, &scene.camera, a.threads);
+            times.push(start.elapsed().as_secs_f64());
+            last = Some(r);
+        }
+        let (rgba, counts) = last.expect("runs ≥ 1");
+        let seconds = median(&mut times);
+        let err: ImageError = image_error(&rgba, reference);
+        rows.push(Row {
+            scene: name.clone(),
+            width: scene.camera.spec.width,
+            height: scene.camera.spec.height,
+            precision: precision().into(),
+            offset: offset.name().into(),
+            max_depth,
+            min_contribution,
+            ms: seconds * 1e3,
+            rays: counts.into(),
+            mrays_per_s: counts.total() as f64 / seconds.max(1e-9) / 1e6,
+            max_diff: err.max_diff,
+            rmse: err.rmse,
+            share_over_one: err.share_over_one,
+            pareto: false,
+            reference: reference_name.into(),
+        });
     }
     Ok(rows)
 }
@@ -197,7 +204,6 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
     }
     let tmp = std::env::temp_dir().join(format!("raytree-bench-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).map_err(|e| e.to_string())?;
-    let mut all = Vec::new();
     for path in &a.scenes {
         let (text, w, h) = sized_scene(path, a.max_side)?;
         let sized_path = tmp.join("scene.json");
@@ -288,7 +294,6 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
         } else {
             print_table(&rows);
         }
-        all.extend(rows);
     }
     let _ = std::fs::remove_dir_all(&tmp);
     Ok(())
