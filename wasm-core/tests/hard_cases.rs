@@ -1,0 +1,367 @@
+//! Issue 4, "Hard cases": the numerical-robustness suite of the tracer core. Each test is seeded
+//! (PCG32 from `hard_common`), writes its pass criterion next to the assertion, and prints one
+//! summary line; run with `cargo test --release --test hard_cases -- --nocapture` to see them.
+//! The criteria hold in the default f32 build and in the f64 build (`--features f64`).
+
+mod hard_common;
+
+use glam::DVec3;
+use hard_common::*;
+use raytree::geometry::{Ray, Shape};
+use raytree::real::{Real, V3};
+
+const INF: Real = Real::INFINITY;
+
+// ---------------------------------------------------------------------------------------------
+// 1. A small sphere far away.
+// ---------------------------------------------------------------------------------------------
+
+/// Criterion: for spheres of radius 10^-3, 1 and 10^3 at 10^2, 10^3 and 10^4 radii from the ray
+/// origin, every ray whose line (the rounded ray as the tracer holds it, measured in f64) passes
+/// within 0.9 r of the centre hits, at a `t` within 10^-5 of the distance of the f64 root, and
+/// no ray whose line passes farther than 1.001 r hits. Both frames are tried: the eye at the
+/// origin with the sphere far away (what re-centring produces) and the sphere at the origin seen
+/// from far away.
+#[test]
+fn hard_case_01_small_sphere_far_away() {
+    let mut rng = Pcg::new(0x01);
+    let (mut inside, mut outside, mut missed, mut false_hits, mut bad_t) = (0u64, 0u64, 0, 0, 0);
+    let mut worst_t = 0.0f64;
+    for &r in &[1e-3, 1.0, 1e3] {
+        for &dist in &[1e2, 1e3, 1e4] {
+            for frame_kind in 0..2 {
+                for _ in 0..20_000 {
+                    let axis = rng.unit();
+                    let (origin, c) = if frame_kind == 0 {
+                        (DVec3::ZERO, axis * dist * r)
+                    } else {
+                        (-axis * dist * r, DVec3::ZERO)
+                    };
+                    let (tu, tv) = frame(axis);
+                    let phi = rng.range(0.0, std::f64::consts::TAU);
+                    let k = if rng.f64() < 0.5 {
+                        0.9 * rng.f64().sqrt()
+                    } else {
+                        rng.range(1.001, 1.2)
+                    };
+                    let target = c + (tu * phi.cos() + tv * phi.sin()) * k * r;
+                    let ray = ray_to(origin, target);
+                    let center = v(c);
+                    let radius = r as Real;
+                    let shape = Shape::Sphere { center, radius };
+                    let rr = radius as f64;
+                    let line = line_distance(&ray, d(center)) / rr;
+                    let hit = shape.intersect(&ray, INF);
+                    if line < 0.9 {
+                        inside += 1;
+                        match hit {
+                            None => missed += 1,
+                            Some(h) => {
+                                let tc = closest_t(&ray, d(center));
+                                let half = (rr * rr - (line * rr).powi(2)).sqrt();
+                                let len = d(ray.dir).length();
+                                let t_ref = tc - half / len;
+                                let err = (h.t as f64 - t_ref).abs() / (dist * r);
+                                worst_t = worst_t.max(err);
+                                if !(err < 1e-5) {
+                                    bad_t += 1;
+                                }
+                            }
+                        }
+                    } else if line > 1.001 {
+                        outside += 1;
+                        if hit.is_some() {
+                            false_hits += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    println!(
+        "hard case 1: {inside} rays inside 0.9 r: {missed} missed, {bad_t} with t off by > 1e-5 \
+         (worst {worst_t:.2e} of the distance); {outside} rays outside 1.001 r: {false_hits} false hits"
+    );
+    assert_eq!(missed, 0, "rays aimed inside 0.9 r must hit");
+    assert_eq!(bad_t, 0, "hits must be at the f64 root");
+    assert_eq!(false_hits, 0, "rays outside 1.001 r must not hit");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Re-intersection of spawned rays with the primitive they leave.
+// ---------------------------------------------------------------------------------------------
+
+use raytree::offset::offset_origin;
+use raytree::optics::{reflect, refract};
+use raytree::options::OffsetMethod;
+use raytree::real::UNIT_ROUNDOFF;
+
+const METHODS: [OffsetMethod; 3] = [
+    OffsetMethod::Robust,
+    OffsetMethod::Fixed,
+    OffsetMethod::None,
+];
+/// The `fixed` offset the lecture uses (the default `render.epsilon`).
+const FIXED_EPSILON: Real = 1e-4;
+
+/// What a spawned ray must do with the primitive it leaves.
+#[derive(Clone, Copy, PartialEq)]
+enum Expect {
+    /// Leaves a convex or flat surface on its outer side: any hit of the same primitive is a
+    /// self-intersection.
+    NoHit,
+    /// Crosses a sphere's inside: it must hit the far side, at least `min_dist` from the spawn
+    /// point; a hit nearer is a self-intersection, no hit at all is a lost ray.
+    FarSide { min_dist: f64 },
+}
+
+#[derive(Default, Clone, Copy)]
+struct Tally {
+    rays: u64,
+    self_hits: u64,
+    lost: u64,
+}
+
+/// Casts the ray spawned at `hit` (leaving toward `side`, direction `dir`) with each method and
+/// tallies self-intersections.
+fn spawn_check(
+    shape: &Shape,
+    hit: &raytree::geometry::GeomHit,
+    side: V3,
+    dir: V3,
+    expect: Expect,
+    tallies: &mut [Tally; 3],
+) {
+    for (mi, &m) in METHODS.iter().enumerate() {
+        let origin = offset_origin(hit.point, hit.p_error, side, m, FIXED_EPSILON);
+        let ray = Ray { origin, dir };
+        // As the tracer does: robust offsets pair with the conservative `t > 0` test, the
+        // lecture's `fixed` and `none` with the plain one.
+        let again = shape.intersect_with(&ray, INF, m == OffsetMethod::Robust);
+        let t = &mut tallies[mi];
+        t.rays += 1;
+        match (expect, again) {
+            (Expect::NoHit, Some(_)) => t.self_hits += 1,
+            (Expect::NoHit, None) => {}
+            (Expect::FarSide { min_dist }, Some(h)) => {
+                if (d(h.point) - d(hit.point)).length() < min_dist {
+                    t.self_hits += 1;
+                }
+            }
+            (Expect::FarSide { .. }, None) => t.lost += 1,
+        }
+    }
+}
+
+/// Whether a primitive of `size` placed at distance `pos` from the origin spans enough ulps for
+/// a ray to be continued through it at all: at least 100 ulps of the position. (In f32 a
+/// 10^-3 sphere at 10^4 is about one ulp wide: the error bound of any point on it exceeds its
+/// radius, so a transmitted ray offset past that bound leaves it on the far side.)
+fn well_posed(size: f64, pos: f64) -> bool {
+    size >= 100.0 * UNIT_ROUNDOFF as f64 * pos
+}
+
+/// Criterion: across spheres, triangles (and planes) of size 10^-3, 1 and 10^4, at the origin
+/// and offset by 10^4, at least 10^6 reflected, transmitted and shadow rays spawned from random
+/// hits (from outside and, for spheres, from inside; every incidence angle down to grazing):
+/// zero self-intersections with `robust`, and zero lost transmitted rays wherever the sphere spans
+/// at least 100 ulps (`well_posed`). The `fixed` (epsilon 10^-4) and `none` counts are
+/// printed; `none` must show self-hits, so the test demonstrably detects them. The primary rays
+/// themselves, aimed at a sphere's disc or a plane, must hit wherever well posed.
+#[test]
+fn hard_case_02_no_self_intersection() {
+    let mut rng = Pcg::new(0x02);
+    let offset_dir = DVec3::new(1.0, 0.5, -0.75).normalize();
+    let mut total = [Tally::default(); 3];
+    let mut lost_ill_posed = [0u64; 3];
+    let mut lines = Vec::new();
+    let mut primary_misses = 0u64;
+    let mut misses_well_posed = 0u64;
+    let samples = 20_000;
+    for kind in ["sphere", "triangle", "plane"] {
+        for &size in &[1e-3, 1.0, 1e4] {
+            for &pos in &[0.0, 1e4] {
+                let c = offset_dir * pos;
+                let mut tallies = [Tally::default(); 3];
+                let misses_before = primary_misses;
+                for _ in 0..samples {
+                    match kind {
+                        "sphere" => {
+                            let center = v(c);
+                            let radius = size as Real;
+                            let shape = Shape::Sphere { center, radius };
+                            // From outside, aimed anywhere on the disc (grazing included).
+                            let o = d(center) + rng.unit() * size * rng.range(1.5, 10.0);
+                            let axis = (d(center) - o).normalize();
+                            let (tu, tv) = frame(axis);
+                            let phi = rng.range(0.0, std::f64::consts::TAU);
+                            let k = rng.f64().sqrt() * 0.999;
+                            let target = d(center) + (tu * phi.cos() + tv * phi.sin()) * k * size;
+                            let ray = ray_to(o, target);
+                            let Some(h) = shape.intersect(&ray, INF) else {
+                                primary_misses += 1;
+                                continue;
+                            };
+                            let n = if ray.dir.dot(h.front_normal) < 0.0 {
+                                h.front_normal
+                            } else {
+                                -h.front_normal
+                            };
+                            let r = reflect(ray.dir, n);
+                            spawn_check(&shape, &h, n, r, Expect::NoHit, &mut tallies);
+                            let s = v(rng.in_cone(d(n), std::f64::consts::FRAC_PI_2));
+                            if d(s).dot(d(n)) > 0.0 {
+                                let s = s.normalize();
+                                spawn_check(&shape, &h, n, s, Expect::NoHit, &mut tallies);
+                            }
+                            if let Some(t) = refract(ray.dir, n, 1.0, 1.5).dir {
+                                let e = Expect::FarSide {
+                                    min_dist: 0.5 * size,
+                                };
+                                spawn_check(&shape, &h, -n, t, e, &mut tallies);
+                            }
+                            // From inside (within 0.5 r of the centre, so chords are >= 1.7 r).
+                            let o = d(center) + rng.unit() * size * 0.5 * rng.f64();
+                            let ray = Ray {
+                                origin: v(o),
+                                dir: v(rng.unit()).normalize(),
+                            };
+                            let Some(h) = shape.intersect(&ray, INF) else {
+                                primary_misses += 1;
+                                continue;
+                            };
+                            let n = if ray.dir.dot(h.front_normal) < 0.0 {
+                                h.front_normal
+                            } else {
+                                -h.front_normal
+                            };
+                            let r = reflect(ray.dir, n);
+                            let e = Expect::FarSide {
+                                min_dist: 0.5 * size,
+                            };
+                            spawn_check(&shape, &h, n, r, e, &mut tallies);
+                            if let Some(t) = refract(ray.dir, n, 1.5, 1.0).dir {
+                                spawn_check(&shape, &h, -n, t, Expect::NoHit, &mut tallies);
+                            }
+                        }
+                        _ => {
+                            let shape = if kind == "triangle" {
+                                let p =
+                                    [0, 1, 2].map(|_| c + rng.unit() * size * rng.range(0.3, 1.0));
+                                match triangle(p) {
+                                    Some((s, _)) => s,
+                                    None => continue,
+                                }
+                            } else {
+                                Shape::Plane {
+                                    point: v(c),
+                                    normal: v(rng.unit()).normalize(),
+                                }
+                            };
+                            let target = match shape {
+                                Shape::Triangle { p, .. } => {
+                                    let (a, b) = (rng.f64(), rng.f64());
+                                    let (a, b) = if a + b > 1.0 {
+                                        (1.0 - a, 1.0 - b)
+                                    } else {
+                                        (a, b)
+                                    };
+                                    d(p[0]) + (d(p[1]) - d(p[0])) * a + (d(p[2]) - d(p[0])) * b
+                                }
+                                Shape::Plane { point, normal } => {
+                                    let (tu, tv) = frame(d(normal));
+                                    d(point)
+                                        + tu * rng.range(-size, size)
+                                        + tv * rng.range(-size, size)
+                                }
+                                Shape::Sphere { .. } => unreachable!(),
+                            };
+                            let o = target + rng.unit() * size * rng.range(0.5, 5.0);
+                            let ray = ray_to(o, target);
+                            let Some(h) = shape.intersect(&ray, INF) else {
+                                primary_misses += 1;
+                                continue;
+                            };
+                            let n = if ray.dir.dot(h.front_normal) < 0.0 {
+                                h.front_normal
+                            } else {
+                                -h.front_normal
+                            };
+                            let r = reflect(ray.dir, n);
+                            spawn_check(&shape, &h, n, r, Expect::NoHit, &mut tallies);
+                            let s = v(rng.in_cone(d(n), std::f64::consts::FRAC_PI_2));
+                            if d(s).dot(d(n)) > 0.0 {
+                                let s = s.normalize();
+                                spawn_check(&shape, &h, n, s, Expect::NoHit, &mut tallies);
+                            }
+                            if let Some(t) = refract(ray.dir, n, 1.0, 1.5).dir {
+                                spawn_check(&shape, &h, -n, t, Expect::NoHit, &mut tallies);
+                            }
+                        }
+                    }
+                }
+                let wp = kind == "triangle" || well_posed(size, pos);
+                if kind != "triangle" && wp {
+                    misses_well_posed += primary_misses - misses_before;
+                }
+                for mi in 0..3 {
+                    total[mi].rays += tallies[mi].rays;
+                    total[mi].self_hits += tallies[mi].self_hits;
+                    if wp {
+                        total[mi].lost += tallies[mi].lost;
+                    } else {
+                        lost_ill_posed[mi] += tallies[mi].lost;
+                    }
+                }
+                lines.push(format!(
+                    "  {kind:8} size {size:>6.0e} at {pos:>5.0e}: {} rays; self-hits robust {} \
+                     fixed {} none {}; lost robust {} fixed {} none {}; {} primary misses{}",
+                    tallies[0].rays,
+                    tallies[0].self_hits,
+                    tallies[1].self_hits,
+                    tallies[2].self_hits,
+                    tallies[0].lost,
+                    tallies[1].lost,
+                    tallies[2].lost,
+                    primary_misses - misses_before,
+                    if wp { "" } else { " (not well posed)" }
+                ));
+            }
+        }
+    }
+    for l in &lines {
+        println!("{l}");
+    }
+    println!(
+        "hard case 2: robust {} self-hits of {}; fixed {}; none {}; lost transmitted rays \
+         robust {} fixed {} none {} (and {} / {} / {} where not well posed); {} primary misses ({} on well-posed spheres and planes)",
+        total[0].self_hits,
+        total[0].rays,
+        total[1].self_hits,
+        total[2].self_hits,
+        total[0].lost,
+        total[1].lost,
+        total[2].lost,
+        lost_ill_posed[0],
+        lost_ill_posed[1],
+        lost_ill_posed[2],
+        primary_misses,
+        misses_well_posed
+    );
+    assert!(total[0].rays >= 1_000_000, "at least 10^6 spawned rays");
+    assert_eq!(total[0].self_hits, 0, "robust: zero self-intersections");
+    assert_eq!(
+        total[0].lost, 0,
+        "robust: no transmitted ray lost where well posed"
+    );
+    assert!(
+        total[2].self_hits > 0,
+        "the test must detect self-hits (none)"
+    );
+    // Aimed inside a sphere's disc or at a plane, the ray must find it (a target near a
+    // triangle's edge may round off it, so triangles are only reported).
+    assert_eq!(
+        misses_well_posed, 0,
+        "spheres and planes: no primary misses where well posed"
+    );
+}

@@ -1,0 +1,334 @@
+//! Helpers shared by the hard-case tests (issue 4): a tiny seeded PRNG, f64 reference geometry,
+//! an icosphere mesh and a JSON transform for scene files. No external crates.
+
+#![allow(dead_code)]
+
+use glam::DVec3;
+use raytree::geometry::{Ray, Shape};
+use raytree::real::{Real, V3};
+
+/// PCG32 (O'Neill, `pcg32_random_r`): small, seeded, reproducible on every platform.
+pub struct Pcg {
+    state: u64,
+    inc: u64,
+}
+
+impl Pcg {
+    pub fn new(seed: u64) -> Pcg {
+        let mut r = Pcg {
+            state: 0,
+            inc: (seed << 1) | 1,
+        };
+        r.next_u32();
+        r.state = r.state.wrapping_add(0x853c_49e6_748f_ea9b ^ seed);
+        r.next_u32();
+        r
+    }
+
+    pub fn next_u32(&mut self) -> u32 {
+        let old = self.state;
+        self.state = old
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(self.inc);
+        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
+        let rot = (old >> 59) as u32;
+        xorshifted.rotate_right(rot)
+    }
+
+    /// Uniform in [0, 1) with 53 random bits.
+    pub fn f64(&mut self) -> f64 {
+        let hi = (self.next_u32() as u64) << 21;
+        let lo = (self.next_u32() >> 11) as u64;
+        (hi | lo) as f64 / (1u64 << 53) as f64
+    }
+
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.f64()
+    }
+
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.f64() * n as f64) as usize % n
+    }
+
+    /// Log-uniform in [lo, hi] (both > 0).
+    pub fn log_range(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.f64()).exp()
+    }
+
+    /// A uniformly distributed unit vector.
+    pub fn unit(&mut self) -> DVec3 {
+        let z = self.range(-1.0, 1.0);
+        let phi = self.range(0.0, std::f64::consts::TAU);
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        DVec3::new(s * phi.cos(), s * phi.sin(), z)
+    }
+
+    /// A unit vector in the hemisphere around unit `n`, at most `max_angle` radians from it,
+    /// uniform in solid angle.
+    pub fn in_cone(&mut self, n: DVec3, max_angle: f64) -> DVec3 {
+        let cos_max = max_angle.cos();
+        let z = self.range(cos_max, 1.0);
+        let phi = self.range(0.0, std::f64::consts::TAU);
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        let (t, b) = frame(n);
+        (t * (s * phi.cos()) + b * (s * phi.sin()) + n * z).normalize()
+    }
+}
+
+/// Two unit vectors completing unit `n` to an orthonormal frame.
+pub fn frame(n: DVec3) -> (DVec3, DVec3) {
+    let a = if n.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+    let t = n.cross(a).normalize();
+    let b = n.cross(t);
+    (t, b)
+}
+
+/// f64 world vector to the tracer's precision (rounded per component).
+pub fn v(p: DVec3) -> V3 {
+    V3::new(p.x as Real, p.y as Real, p.z as Real)
+}
+
+/// Tracer vector to f64 (exact).
+pub fn d(p: V3) -> DVec3 {
+    DVec3::new(p.x as f64, p.y as f64, p.z as f64)
+}
+
+pub fn finite(p: V3) -> bool {
+    p.x.is_finite() && p.y.is_finite() && p.z.is_finite()
+}
+
+/// A ray from `origin` toward `target`, both rounded to the tracer's precision first.
+pub fn ray_to(origin: DVec3, target: DVec3) -> Ray {
+    let o = v(origin);
+    let t = v(target);
+    Ray {
+        origin: o,
+        dir: (t - o).normalize(),
+    }
+}
+
+/// Distance, in f64, from point `c` to the line of the (exactly represented) ray.
+pub fn line_distance(ray: &Ray, c: DVec3) -> f64 {
+    let o = d(ray.origin);
+    let dir = d(ray.dir).normalize();
+    let f = c - o;
+    (f - dir * f.dot(dir)).length()
+}
+
+/// Ray parameter (for the ray's own, not necessarily unit, direction) of the point closest to `c`.
+pub fn closest_t(ray: &Ray, c: DVec3) -> f64 {
+    let o = d(ray.origin);
+    let dir = d(ray.dir);
+    (c - o).dot(dir) / dir.dot(dir)
+}
+
+/// A triangle shape from three f64 points: the vertices are rounded to `Real` first and the
+/// normal is that of the rounded triangle (computed in f64). `None` if the rounded triangle is
+/// degenerate.
+pub fn triangle(p: [DVec3; 3]) -> Option<(Shape, [DVec3; 3])> {
+    let pv = p.map(v);
+    let pd = pv.map(d);
+    let n = (pd[1] - pd[0]).cross(pd[2] - pd[0]);
+    if !(n.length() > 0.0) {
+        return None;
+    }
+    Some((
+        Shape::Triangle {
+            p: pv,
+            normal: v(n.normalize()),
+        },
+        pd,
+    ))
+}
+
+/// f64 reference ray–triangle test (Möller–Trumbore on the exactly represented inputs).
+/// Returns `(t, u, v)` of the line's crossing of the triangle's plane, or `None` if parallel.
+pub fn tri_ref(ray: &Ray, p: &[DVec3; 3]) -> Option<(f64, f64, f64)> {
+    let o = d(ray.origin);
+    let dir = d(ray.dir);
+    let e1 = p[1] - p[0];
+    let e2 = p[2] - p[0];
+    let pv = dir.cross(e2);
+    let det = e1.dot(pv);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = o - p[0];
+    let u = s.dot(pv) * inv;
+    let q = s.cross(e1);
+    let w = dir.dot(q) * inv;
+    let t = e2.dot(q) * inv;
+    Some((t, u, w))
+}
+
+/// Distance (f64) from point `q` to the closed triangle `p` (Ericson, Real-Time Collision
+/// Detection §5.1.5).
+pub fn point_triangle_distance(q: DVec3, p: &[DVec3; 3]) -> f64 {
+    let (a, b, c) = (p[0], p[1], p[2]);
+    let ab = b - a;
+    let ac = c - a;
+    let ap = q - a;
+    let d1 = ab.dot(ap);
+    let d2 = ac.dot(ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return (q - a).length();
+    }
+    let bp = q - b;
+    let d3 = ab.dot(bp);
+    let d4 = ac.dot(bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return (q - b).length();
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let t = d1 / (d1 - d3);
+        return (q - (a + ab * t)).length();
+    }
+    let cp = q - c;
+    let d5 = ab.dot(cp);
+    let d6 = ac.dot(cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return (q - c).length();
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let t = d2 / (d2 - d6);
+        return (q - (a + ac * t)).length();
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return (q - (b + (c - b) * t)).length();
+    }
+    let denom = 1.0 / (va + vb + vc);
+    let vv = vb * denom;
+    let ww = vc * denom;
+    (q - (a + ab * vv + ac * ww)).length()
+}
+
+/// Distance (f64) from the segment [a, b] to point `c`.
+pub fn segment_point_distance(a: DVec3, b: DVec3, c: DVec3) -> f64 {
+    let ab = b - a;
+    let t = ((c - a).dot(ab) / ab.dot(ab)).clamp(0.0, 1.0);
+    (a + ab * t - c).length()
+}
+
+/// An icosphere: the icosahedron subdivided `levels` times, vertices on the unit sphere, faces
+/// counter-clockwise seen from outside. Shared vertices are shared by index.
+pub fn icosphere(levels: u32) -> (Vec<DVec3>, Vec<[usize; 3]>) {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut pos: Vec<DVec3> = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+    .collect();
+    let mut faces: Vec<[usize; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut midpoint = |a: usize, b: usize, pos: &mut Vec<DVec3>| -> usize {
+            let key = (a.min(b), a.max(b));
+            *mid.entry(key).or_insert_with(|| {
+                pos.push(((pos[a] + pos[b]) * 0.5).normalize());
+                pos.len() - 1
+            })
+        };
+        let mut next = Vec::with_capacity(faces.len() * 4);
+        for f in &faces {
+            let a = midpoint(f[0], f[1], &mut pos);
+            let b = midpoint(f[1], f[2], &mut pos);
+            let c = midpoint(f[2], f[0], &mut pos);
+            next.push([f[0], a, c]);
+            next.push([f[1], b, a]);
+            next.push([f[2], c, b]);
+            next.push([a, b, c]);
+        }
+        faces = next;
+    }
+    (pos, faces)
+}
+
+/// Applies `p ↦ s·p + t` to every point-valued field of a scene JSON value (camera eye and
+/// target, light positions, sphere centres, plane points, triangle vertices, mesh positions, box
+/// min/max), scales radii and the `fixed` epsilon by `s`; directions (`up`, `normal`) are kept.
+pub fn transform_scene(scene: &mut serde_json::Value, s: f64, t: [f64; 3]) {
+    use serde_json::Value;
+    fn point(v: &mut Value, s: f64, t: [f64; 3]) {
+        if let Some(a) = v.as_array_mut() {
+            for (i, c) in a.iter_mut().enumerate() {
+                let x = c.as_f64().expect("coordinate");
+                *c = serde_json::json!(x * s + t[i]);
+            }
+        }
+    }
+    fn scalar(v: &mut Value, s: f64) {
+        let x = v.as_f64().expect("number");
+        *v = serde_json::json!(x * s);
+    }
+    if let Some(cam) = scene.get_mut("camera") {
+        point(cam.get_mut("eye").expect("eye"), s, t);
+        point(cam.get_mut("target").expect("target"), s, t);
+    }
+    if let Some(Value::Array(lights)) = scene.get_mut("lights") {
+        for l in lights {
+            point(l.get_mut("position").expect("position"), s, t);
+        }
+    }
+    if let Some(Value::Array(objects)) = scene.get_mut("objects") {
+        for o in objects {
+            for key in ["center", "point", "min", "max"] {
+                if let Some(p) = o.get_mut(key) {
+                    point(p, s, t);
+                }
+            }
+            if let Some(r) = o.get_mut("radius") {
+                scalar(r, s);
+            }
+            for key in ["vertices", "positions"] {
+                if let Some(Value::Array(ps)) = o.get_mut(key) {
+                    for p in ps {
+                        point(p, s, t);
+                    }
+                }
+            }
+        }
+    }
+    if let Some(r) = scene.get_mut("render") {
+        if let Some(e) = r.get_mut("epsilon") {
+            scalar(e, s);
+        }
+    }
+}
