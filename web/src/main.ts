@@ -885,11 +885,22 @@ function setHighlight(id: string | null, fromView = false): void {
         p = p.parentElement?.closest("li[role=treeitem]")
       )
         p.setAttribute("aria-expanded", "true");
-      li.querySelector(".node-row")?.scrollIntoView({ block: "nearest" });
+      const row = li.querySelector<HTMLElement>(".node-row");
+      if (row) revealInPanel(row);
     }
     showDetails(id);
   }
   drawOverlays();
+}
+
+/** Scrolls the tree panel (only it, never the page) so that `row` is visible. */
+function revealInPanel(row: HTMLElement): void {
+  const panel = document.getElementById("tree-panel");
+  if (!panel) return;
+  const p = panel.getBoundingClientRect();
+  const r = row.getBoundingClientRect();
+  if (r.top < p.top) panel.scrollTop -= p.top - r.top + 8;
+  else if (r.bottom > p.bottom) panel.scrollTop += r.bottom - p.bottom + 8;
 }
 
 function showDetails(id: string): void {

@@ -1,0 +1,83 @@
+// Helpers shared by the specs: scene data, the CLI reference image, pixel geometry.
+import { execFileSync } from "node:child_process";
+import { existsSync, mkdirSync, readFileSync } from "node:fs";
+import { dirname, join, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
+import type { Page } from "@playwright/test";
+import { PNG } from "pngjs";
+import { pixelOf } from "../web/src/camera";
+import type { SceneInfo, Vec3 } from "../web/src/types";
+
+export const repo = resolve(dirname(fileURLToPath(import.meta.url)), "..");
+export const cliPath = join(repo, "wasm-core", "target", "release", "raytree");
+
+/** Builds the CLI when it is missing (npm test builds it beforehand). */
+export function ensureCli(): string {
+  if (!existsSync(cliPath)) {
+    execFileSync(
+      "cargo",
+      ["build", "--release", "--manifest-path", join(repo, "wasm-core", "Cargo.toml"), "--bin", "raytree"],
+      { stdio: "inherit" },
+    );
+  }
+  return cliPath;
+}
+
+export function renderWithCli(scenePath: string, outPng: string): PNG {
+  mkdirSync(dirname(outPng), { recursive: true });
+  execFileSync(ensureCli(), ["render", scenePath, "-o", outPng], { stdio: "pipe" });
+  return PNG.sync.read(readFileSync(outPng));
+}
+
+export function decodeDataUrl(url: string): PNG {
+  const b64 = url.slice(url.indexOf(",") + 1);
+  return PNG.sync.read(Buffer.from(b64, "base64"));
+}
+
+export function lessonScene(id: string): { materials: Record<string, { transmission?: number | number[] }> } {
+  return JSON.parse(readFileSync(join(repo, "lessons", id, "scene.json"), "utf8"));
+}
+
+export async function sceneInfo(page: Page): Promise<SceneInfo> {
+  const info = await page.evaluate(
+    () =>
+      (
+        window as unknown as { rayTreeLab: { sceneInfo(): unknown } }
+      ).rayTreeLab.sceneInfo() as SceneInfo | null,
+  );
+  if (!info) throw new Error("no scene info yet");
+  return info;
+}
+
+const positive = (v: number | number[] | undefined) =>
+  Array.isArray(v) ? v.some((x) => x > 0) : typeof v === "number" && v > 0;
+
+/** The pixel at the centre of the first sphere made of a transmissive material, from the scene's data. */
+export function glassSpherePixel(
+  info: SceneInfo,
+  lessonId: string,
+): { pixel: [number, number]; object: number } {
+  const scene = lessonScene(lessonId);
+  const index = info.objects.findIndex(
+    (o) => o.type === "sphere" && positive(scene.materials[o.material]?.transmission),
+  );
+  const o = info.objects[index];
+  if (o?.type !== "sphere") throw new Error("the scene has no transmissive sphere");
+  const p = pixelOf(info.camera, o.center as Vec3);
+  if (!p) throw new Error("the glass sphere's centre is not in view");
+  return { pixel: p, object: index };
+}
+
+/** Clicks the centre of image pixel (x, y) of the main canvas. */
+export async function clickPixel(page: Page, x: number, y: number): Promise<void> {
+  const canvas = page.getByTestId("image");
+  // Let any tree in flight land first, so the layout is settled before measuring.
+  await page.waitForFunction(() => document.getElementById("ray-tree")?.dataset.treeState !== "loading");
+  const box = await canvas.boundingBox();
+  const size = await canvas.evaluate((c: HTMLCanvasElement) => [c.width, c.height]);
+  if (!box || !size[0] || !size[1]) throw new Error("image canvas has no box");
+  await page.mouse.click(
+    box.x + ((x + 0.5) * box.width) / size[0],
+    box.y + ((y + 0.5) * box.height) / size[1],
+  );
+}
