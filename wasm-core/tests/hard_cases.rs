@@ -365,3 +365,156 @@ fn hard_case_02_no_self_intersection() {
         "spheres and planes: no primary misses where well posed"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// 3. A thin glass plate.
+// ---------------------------------------------------------------------------------------------
+
+use raytree::render::trace_tree;
+use raytree::tree::Node;
+use serde_json::json;
+
+/// A glass box `width` wide and `width/1000` thick centred at `center`, seen from above.
+fn plate_scene(width: f64, center: DVec3, eye_height: f64, px: u32) -> serde_json::Value {
+    let h = width / 1000.0;
+    let c = center;
+    json!({
+        "camera": {"eye": [c.x + 0.05 * width, c.y + eye_height, c.z + 0.03 * width],
+                   "target": [c.x, c.y, c.z], "up": [0, 0, -1], "fov_y_deg": 30,
+                   "width": px, "height": px},
+        "background": [0.1, 0.2, 0.3],
+        "materials": {"glass": {"specular": 0.1, "transmission": 0.9, "ior": 1.5}},
+        "objects": [{"type": "box", "material": "glass",
+                     "min": [c.x - width / 2.0, c.y - h / 2.0, c.z - width / 2.0],
+                     "max": [c.x + width / 2.0, c.y + h / 2.0, c.z + width / 2.0]}],
+        "render": {"max_depth": 4, "min_contribution": 0, "epsilon": 1e-4}
+    })
+}
+
+/// Criterion: for plates 10^-3, 1 and 10^4 wide (1000 times their thickness), at the world
+/// origin and at 10^4, seen from 2 widths above (the scene is re-centred on that eye), and for
+/// the 1-wide plate also seen from 10^3 away: 20000 rays per plate aimed at the middle of the
+/// top face hit it entering; their refracted ray (robust offset) hits the bottom face from inside
+/// (`entering` false) within 1% of the thickness (plus 4 ulps) of the bottom face as the scene
+/// holds it; the ray refracted out of
+/// the bottom hits nothing. Zero leaks with `robust`; `fixed` (10^-4) and `none` are counted.
+/// Then, through the tracer itself: in `trace_tree` of every pixel of a 9×9 view, each primary
+/// hit on the top has a transmitted child that hits the bottom with `entering` false.
+#[test]
+fn hard_case_03_thin_glass_plate() {
+    let mut rng = Pcg::new(0x03);
+    let mut leaks = [0u64; 3];
+    let mut rays = 0u64;
+    let mut lines = Vec::new();
+    let mut tree_checks = 0;
+    for &w in &[1e-3, 1.0, 1e4] {
+        for &(t_off, eye_h) in &[(0.0, 2.0), (1e4, 2.0), (0.0, 1e3)] {
+            if eye_h > 2.0 && w != 1.0 {
+                continue;
+            }
+            let c = DVec3::new(1.0, -0.5, 0.75) * t_off;
+            let sj = plate_scene(w, c, eye_h * w, 9);
+            let scene = load_scene(&sj);
+            let origin_w = scene.origin;
+            let h = w / 1000.0;
+            // The bottom face as the scene holds it: in the local frame, rounded to `Real` (seen
+            // from 10^3 away, the 10^-3 thick plate's faces move by a few % of its thickness).
+            let bottom_y = (c.y - h / 2.0 - origin_w.y) as Real as f64;
+            let tol = 0.01 * h + 4.0 * UNIT_ROUNDOFF as f64 * bottom_y.abs();
+            let mut l = [0u64; 3];
+            for _ in 0..20_000 {
+                let target_w =
+                    c + DVec3::new(rng.range(-0.3, 0.3) * w, h / 2.0, rng.range(-0.3, 0.3) * w);
+                let ray = ray_to(DVec3::ZERO, target_w - origin_w);
+                let (hit, _) = scene
+                    .closest_hit(&ray, INF)
+                    .expect("primary ray hits the plate");
+                assert!(ray.dir.dot(hit.front_normal) < 0.0 && hit.front_normal.y > 0.99);
+                rays += 1;
+                let n = hit.front_normal;
+                let t = refract(ray.dir, n, 1.0, 1.5).dir.expect("no TIR entering");
+                for (mi, &m) in METHODS.iter().enumerate() {
+                    let conservative = m == OffsetMethod::Robust;
+                    let o = offset_origin(hit.point, hit.p_error, -n, m, FIXED_EPSILON);
+                    let inner = Ray { origin: o, dir: t };
+                    let Some((h2, _)) = scene.closest_hit_with(&inner, INF, conservative) else {
+                        l[mi] += 1;
+                        continue;
+                    };
+                    let ok = t.dot(h2.front_normal) > 0.0
+                        && h2.front_normal.y < -0.99
+                        && (d(h2.point).y - bottom_y).abs() < tol;
+                    if !ok {
+                        l[mi] += 1;
+                        continue;
+                    }
+                    let nb = -h2.front_normal;
+                    let out = refract(t, nb, 1.5, 1.0)
+                        .dir
+                        .expect("parallel faces: no TIR");
+                    let o2 = offset_origin(h2.point, h2.p_error, -nb, m, FIXED_EPSILON);
+                    let below = Ray {
+                        origin: o2,
+                        dir: out,
+                    };
+                    if scene.closest_hit_with(&below, INF, conservative).is_some() {
+                        l[mi] += 1;
+                    }
+                }
+            }
+            for mi in 0..3 {
+                leaks[mi] += l[mi];
+            }
+            lines.push(format!(
+                "  plate {w:.0e} wide at {t_off:.0e}, eye {eye_h} widths above: leaks robust {} fixed {} none {} of 20000",
+                l[0], l[1], l[2]
+            ));
+            // Through the tracer: every pixel's tree.
+            let opts = raytree::options::RenderOptions {
+                max_depth: 4,
+                min_contribution: 0.0,
+                ..Default::default()
+            };
+            for y in 0..9 {
+                for x in 0..9 {
+                    let tree = trace_tree(&scene, &opts, &scene.camera, x, y);
+                    let Some(hit) = &tree.hit else { continue };
+                    if !(hit.entering && hit.normal[1] > 0.99) {
+                        continue;
+                    }
+                    let tr: Vec<&Node> = tree
+                        .children
+                        .iter()
+                        .filter(|n| n.kind == "transmitted")
+                        .collect();
+                    assert_eq!(tr.len(), 1, "one transmitted child at pixel {x},{y}");
+                    let h2 = tr[0].hit.as_ref().unwrap_or_else(|| {
+                        panic!("transmitted ray leaked at pixel {x},{y} (plate {w})")
+                    });
+                    assert!(
+                        !h2.entering,
+                        "the bottom is hit from inside at pixel {x},{y}"
+                    );
+                    assert!(
+                        (h2.point[1] - origin_w.y - bottom_y).abs() < tol,
+                        "bottom face at pixel {x},{y}: {:?}",
+                        h2.point
+                    );
+                    tree_checks += 1;
+                }
+            }
+        }
+    }
+    for l in &lines {
+        println!("{l}");
+    }
+    println!(
+        "hard case 3: thin plates: leaks robust {} of {rays}; fixed {}; none {}; {tree_checks} pixel trees checked",
+        leaks[0], leaks[1], leaks[2]
+    );
+    assert_eq!(
+        leaks[0], 0,
+        "robust: every refracted ray meets the bottom from inside"
+    );
+    assert!(tree_checks > 0);
+}

@@ -332,3 +332,11 @@ pub fn transform_scene(scene: &mut serde_json::Value, s: f64, t: [f64; 3]) {
         }
     }
 }
+
+/// Loads a scene from a JSON value; panics with the diagnostics if it is invalid.
+pub fn load_scene(v: &serde_json::Value) -> raytree::scene::Scene {
+    match raytree::scene::load(&v.to_string()) {
+        Ok(l) => l.scene,
+        Err(r) => panic!("scene does not load: {:?}", r.errors),
+    }
+}
