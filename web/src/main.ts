@@ -366,6 +366,7 @@ function startRender(): void {
       },
       done(s) {
         imageCanvas.dataset.renderState = "done";
+        if (inspectPending) renderInspect(false);
         const sec = s.ms / 1000;
         const rps = sec > 0 ? s.rays / sec : 0;
         renderStats.textContent = `${num(s.ms, 3)} ms · ${(rps / 1e6).toFixed(2)} M rays/s · ${s.rays.toLocaleString("en")} rays · ${s.workers} worker${s.workers === 1 ? "" : "s"}`;
@@ -394,9 +395,16 @@ function inspectSpec(w: number, h: number): CameraSpec {
 const inspectCam = (): CameraInfo => cameraFrame(inspectSpec(inspectW, inspectH));
 const coarseCanvas = document.createElement("canvas");
 
+let inspectPending = false;
 function renderInspect(coarse: boolean): void {
   if (!info) return;
   drawInspectOverlay();
+  // The main image has the cores first; a full inspection render waits for it (drags don't).
+  if (!coarse && imageCanvas.dataset.renderState === "rendering") {
+    inspectPending = true;
+    return;
+  }
+  inspectPending = false;
   const w = coarse ? Math.max(8, Math.round(inspectW / 4)) : inspectW;
   const h = coarse ? Math.max(8, Math.round(inspectH / 4)) : inspectH;
   const spec = inspectSpec(w, h);

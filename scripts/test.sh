@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Everything `npm test` runs, in order; stops at the first failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$HOME/.cargo/bin:$PATH"
+
+step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
+
+step "set-up"
+bash scripts/setup.sh --browser
+
+step "cargo fmt --check"
+(cd wasm-core && cargo fmt --all --check)
+step "cargo clippy"
+(cd wasm-core && cargo clippy --workspace --all-targets -- -D warnings)
+step "cargo test --release"
+(cd wasm-core && cargo test --release)
+
+step "wasm build"
+bash scripts/build-wasm.sh
+step "CLI build (reference images for the e2e tests)"
+cargo build --release --manifest-path wasm-core/Cargo.toml --bin raytree
+
+step "tsc --noEmit"
+npx tsc --noEmit
+step "biome check"
+npx biome check .
+step "vitest"
+npx vitest run
+step "vite build"
+npx vite build
+step "playwright"
+npx playwright test
