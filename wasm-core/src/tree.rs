@@ -14,8 +14,18 @@ pub const MAX_TREE_NODES: usize = 200_000;
 
 type P3 = [f64; 3];
 
+/// A tracer number for the report: in the f32 build, the shortest decimal that reads back as
+/// the same f32 (0.004, not 0.004000000189989805), so the tree shows what the scene said.
+fn num(x: Real) -> f64 {
+    if cfg!(feature = "f64") {
+        x as f64
+    } else {
+        format!("{x}").parse().unwrap_or(x as f64)
+    }
+}
+
 fn c3(v: V3) -> P3 {
-    to_world(v).to_array()
+    [num(v.x), num(v.y), num(v.z)]
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -115,8 +125,8 @@ impl Settings {
     pub fn from(opts: &RenderOptions) -> Settings {
         Settings {
             max_depth: opts.max_depth,
-            min_contribution: opts.min_contribution as f64,
-            epsilon: opts.epsilon as f64,
+            min_contribution: num(opts.min_contribution),
+            epsilon: num(opts.epsilon),
             offset: opts.offset.name(),
         }
     }
@@ -127,6 +137,8 @@ pub struct TreeRecorder<'a> {
     stack: Vec<Node>,
     /// Where each ray on `stack` started (None for the primary).
     spawns: Vec<Option<Spawn>>,
+    /// The weight of each ray on `stack`.
+    weights: Vec<V3>,
     root: Option<Node>,
     nodes: usize,
     /// Depth of nested rays not recorded because the tree reached `MAX_TREE_NODES`.
@@ -140,6 +152,7 @@ impl<'a> TreeRecorder<'a> {
             scene,
             stack: Vec::new(),
             spawns: Vec::new(),
+            weights: Vec::new(),
             root: None,
             nodes: 0,
             skipping: 0,
@@ -220,7 +233,7 @@ impl<'a> TreeRecorder<'a> {
         let object = prim.object as usize;
         let obj = &self.scene.objects[object];
         HitNode {
-            t: hit.t as f64,
+            t: num(hit.t),
             point: self.world(hit.point),
             normal: c3(normal),
             object,
@@ -228,8 +241,8 @@ impl<'a> TreeRecorder<'a> {
             triangle: (prim.triangle != u32::MAX).then_some(prim.triangle),
             material: self.scene.material_names[obj.material as usize].clone(),
             entering,
-            n_in: n_in as f64,
-            n_out: n_out as f64,
+            n_in: num(n_in),
+            n_out: num(n_out),
             refraction: None,
             self_hit: false,
         }
@@ -283,9 +296,9 @@ impl Recorder for TreeRecorder<'_> {
         h.refraction = e.refraction.map(|r| {
             let sin_in = (1.0 - (r.cos_in as f64).powi(2)).max(0.0).sqrt();
             RefractionNode {
-                beta: r.beta as f64,
-                cos_in: r.cos_in as f64,
-                sin2_out: r.sin2_out as f64,
+                beta: num(r.beta),
+                cos_in: num(r.cos_in),
+                sin2_out: num(r.sin2_out),
                 theta_in_deg: sin_in.atan2(r.cos_in as f64).to_degrees(),
                 theta_out_deg: r.dir.map(|_| {
                     (r.sin2_out as f64)
@@ -317,7 +330,7 @@ impl Recorder for TreeRecorder<'_> {
         node.light = Some(e.light);
         node.blocked = Some(e.blocker.is_some());
         node.light_position = Some(self.scene.light_positions[e.light]);
-        node.light_distance = Some(e.light_distance as f64);
+        node.light_distance = Some(num(e.light_distance));
         node.color = c3(e.arriving);
         node.pruned = e.pruned.map(|r| r.name());
         if e.pruned.is_some() {
@@ -367,6 +380,7 @@ impl Recorder for TreeRecorder<'_> {
             return;
         };
         self.spawns.pop();
+        self.weights.pop();
         node.color = c3(color);
         node.terms = terms.map(|t| TermsNode {
             emission: c3(t.emission),

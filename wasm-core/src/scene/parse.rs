@@ -296,8 +296,8 @@ fn build(reader: &mut Reader, v: &Value) -> Option<Scene> {
         }
     }
 
-    let camera_spec = camera_spec?;
-    let origin = WorldV3::from(camera_spec.eye);
+    // A bad camera must not hide the other errors: read on, re-centred on the origin instead.
+    let origin = camera_spec.map_or(WorldV3::ZERO, |c| WorldV3::from(c.eye));
 
     let mut lights = Vec::new();
     let mut light_positions = Vec::new();
@@ -374,6 +374,7 @@ fn build(reader: &mut Reader, v: &Value) -> Option<Scene> {
         }
     }
 
+    let camera_spec = camera_spec?;
     if !reader.errors.is_empty() {
         return None;
     }
@@ -474,6 +475,7 @@ fn read_object(
     let field =
         |reader: &mut Reader, key: &str| -> Option<&Value> { reader.required(map, &path, key) };
     let thick;
+    let mut mesh_consistent = true;
     let errors_before = reader.errors.len();
     let prims_before = b.prims.len();
     match kind {
@@ -588,6 +590,10 @@ fn read_object(
                 read_mesh(reader, map, &path)
             };
             let mut closed = false;
+            let see_through = material.is_some_and(|mi| {
+                let m = &materials[mi];
+                m.transmission.max_element() > 0.0 || m.ior != 1.0
+            });
             if let (Some(positions), Some(tris)) = (positions, tris) {
                 let degenerate = b.triangles(object, &positions, &tris);
                 if !degenerate.is_empty() {
@@ -618,6 +624,7 @@ fn read_object(
                     .collect();
                 let check = mesh_check::check(&positions, &kept);
                 closed = check.closed && check.consistent;
+                mesh_consistent = check.consistent;
                 if !check.consistent {
                     reader.warn(
                         &path,
@@ -626,7 +633,9 @@ fn read_object(
                             check.flipped_examples
                         ),
                     );
-                } else if !check.closed {
+                } else if !check.closed && see_through {
+                    // An opaque open mesh is a fine thin surface; a see-through one has no inside
+                    // to refract into, which is worth knowing.
                     reader.warn(
                         &path,
                         format!(
@@ -667,7 +676,11 @@ fn read_object(
             &path,
             format!(
                 "a thin surface ({}) with ior {ior}: thin surfaces must have ior 1 (the lecture: no thin transparent surfaces), so refraction here is wrong",
-                if kind == ObjectType::Mesh { "open mesh" } else { kind.name() }
+                match kind {
+                    ObjectType::Mesh if mesh_consistent => "open mesh",
+                    ObjectType::Mesh => "mesh with inconsistent winding",
+                    _ => kind.name(),
+                }
             ),
         );
     }

@@ -3,6 +3,7 @@
 
 mod bench;
 mod generate;
+mod povray;
 
 use raytree::options::apply_overrides;
 use raytree::render::{render_image, trace_tree};
@@ -18,6 +19,7 @@ const USAGE: &str = "usage:
   raytree tree SCENE.json --pixel X,Y [--width W] [--height H] [--max-depth N]
                  [--min-contribution X] [--epsilon E] [--offset robust|fixed|none]
   raytree validate SCENE.json
+  raytree export-pov SCENE.json -o SCENE.pov
   raytree generate spheres|icosphere|torus [--size N] -o SCENE.json
   raytree bench SCENE.json... [--size MAX_SIDE] [--runs N] [--threads N] [--max-depth N]
                  [--with-f64 PATH_TO_F64_RAYTREE] [--reference-png PNG] [--json]";
@@ -37,7 +39,10 @@ struct Args {
 fn parse_args(argv: &[String]) -> Result<Args, String> {
     let mut it = argv.iter();
     let command = it.next().ok_or("missing command")?.clone();
-    if !matches!(command.as_str(), "render" | "tree" | "validate") {
+    if !matches!(
+        command.as_str(),
+        "render" | "tree" | "validate" | "export-pov"
+    ) {
         return Err(format!("unknown command '{command}'"));
     }
     let mut a = Args {
@@ -117,8 +122,8 @@ fn parse_args(argv: &[String]) -> Result<Args, String> {
     if a.scene.is_empty() {
         return Err("missing SCENE.json".into());
     }
-    if a.command == "render" && a.output.is_none() {
-        return Err("render needs -o OUT.png".into());
+    if (a.command == "render" || a.command == "export-pov") && a.output.is_none() {
+        return Err(format!("{} needs -o FILE", a.command));
     }
     if a.command == "tree" && a.pixel.is_none() {
         return Err("tree needs --pixel X,Y".into());
@@ -177,6 +182,18 @@ fn run(a: Args) -> Result<(), String> {
         lines.join("\n")
     })?;
     match a.command.as_str() {
+        "export-pov" => {
+            let text =
+                std::fs::read_to_string(&a.scene).map_err(|e| format!("{}: {e}", a.scene))?;
+            let mut v: serde_json::Value =
+                serde_json::from_str(&text).map_err(|e| e.to_string())?;
+            // The effective render settings (flags included), which POV-Ray's limits mirror.
+            v["render"] = serde_json::json!({"max_depth": opts.max_depth, "min_contribution": opts.min_contribution});
+            v["camera"]["width"] = scene.camera.spec.width.into();
+            v["camera"]["height"] = scene.camera.spec.height.into();
+            let out = a.output.as_deref().unwrap_or_default();
+            std::fs::write(out, povray::to_pov(&v)).map_err(|e| format!("{out}: {e}"))?;
+        }
         "validate" => {
             println!(
                 "ok: {} objects, {} lights",
