@@ -518,3 +518,146 @@ fn hard_case_03_thin_glass_plate() {
     );
     assert!(tree_checks > 0);
 }
+
+// ---------------------------------------------------------------------------------------------
+// 4. Watertightness.
+// ---------------------------------------------------------------------------------------------
+
+/// Scene JSON for a mesh given in world coordinates, seen from `eye`.
+fn mesh_scene(eye: DVec3, target: DVec3, pos: &[DVec3], tris: &[[usize; 3]]) -> serde_json::Value {
+    let positions: Vec<[f64; 3]> = pos.iter().map(|p| p.to_array()).collect();
+    json!({
+        "camera": {"eye": eye.to_array(), "target": target.to_array(), "up": [0, 1, 0],
+                   "fov_y_deg": 40, "width": 8, "height": 8},
+        "materials": {"m": {"diffuse": 0.8}},
+        "objects": [{"type": "mesh", "material": "m", "positions": positions, "triangles": tris}]
+    })
+}
+
+/// Criterion: rays aimed exactly at the shared vertices and at points on the shared edges of a
+/// closed icosphere (5120 triangles, radius 1), entering it at most 60° from the normal, all hit
+/// it at the aimed point (within 10^-3 of the radius plus 8 ulps of its position), through the
+/// scene's own `closest_hit` (BVH included): with the mesh near the local origin, at 10^4 with
+/// the rays starting near it, and at 10^4 with the rays starting at the eye 10^4 away. And rays
+/// aimed at the diagonal of a two-triangle quad (size 10^-3, 1, 10^4, at 0 and at 10^4), from
+/// either side, hit it. Zero misses in 10^6 rays (the 10^-3 quad at 10^4, one f32 ulp wide, is
+/// reported on top, not counted: see `well_posed`).
+#[test]
+fn hard_case_04_watertight() {
+    let mut rng = Pcg::new(0x04);
+    let (unit_pos, tris) = icosphere(4);
+    let far = DVec3::new(0.6, -0.48, 0.64) * 1e4 / 1.0;
+    let mut total = 0u64;
+    let mut misses = 0u64;
+    let mut ill_posed_misses = 0u64;
+    let mut lines = Vec::new();
+    for placement in 0..3 {
+        let (centre, eye) = match placement {
+            0 => (DVec3::new(0.0, 0.0, -3.0), DVec3::ZERO),
+            _ => (far, DVec3::ZERO),
+        };
+        let pos: Vec<DVec3> = unit_pos.iter().map(|&p| centre + p).collect();
+        let scene = load_scene(&mesh_scene(eye, centre, &pos, &tris));
+        // Local (tracer) coordinates of every vertex, exactly as the scene's triangles hold them.
+        let local: Vec<V3> = pos.iter().map(|&p| v(p - scene.origin)).collect();
+        let c_local = d(v(centre - scene.origin));
+        let mut m = 0u64;
+        let mut n = 0u64;
+        while n < 250_000 {
+            let f = tris[rng.below(tris.len())];
+            let target = if rng.f64() < 0.5 {
+                d(local[f[rng.below(3)]])
+            } else {
+                let k = rng.below(3);
+                let (a, b) = (d(local[f[k]]), d(local[f[(k + 1) % 3]]));
+                d(v(a + (b - a) * rng.f64()))
+            };
+            let outward = (target - c_local).normalize();
+            let origin = if placement == 2 {
+                // From the eye: only where the eye sees the point at most 60° off the normal.
+                let to_eye = (DVec3::ZERO - target).normalize();
+                if to_eye.dot(outward) < 0.5 {
+                    continue;
+                }
+                DVec3::ZERO
+            } else {
+                target + rng.in_cone(outward, 60f64.to_radians()) * rng.range(1.0, 3.0)
+            };
+            let ray = ray_to(origin, target);
+            n += 1;
+            let tol = 1e-3 + 8.0 * UNIT_ROUNDOFF as f64 * 2.0 * target.abs().max_element();
+            match scene.closest_hit(&ray, INF) {
+                Some((h, _)) if (d(h.point) - target).length() < tol => {}
+                _ => m += 1,
+            }
+        }
+        lines.push(format!(
+            "  icosphere {}: {m} misses of {n}",
+            [
+                "near the origin",
+                "at 1e4, rays from nearby",
+                "at 1e4, rays from the eye"
+            ][placement]
+        ));
+        total += n;
+        misses += m;
+    }
+    for &size in &[1e-3, 1.0, 1e4] {
+        for &at in &[0.0, 1e4] {
+            let c = DVec3::new(-0.36, 0.8, 0.48) * at;
+            let (e1, e2) = (
+                DVec3::new(1.0, 0.2, -0.3).normalize(),
+                DVec3::new(0.1, 0.3, 1.0),
+            );
+            let e2 = (e2 - e1 * e2.dot(e1)).normalize();
+            let nq = e1.cross(e2);
+            let pos = [c, c + e1 * size, c + (e1 + e2) * size, c + e2 * size];
+            // The eye on the quad's normal, 3 sizes away; at 1e4 the local frame is the eye's, so
+            // also put the eye at the origin for a local-frame quad at 1e4.
+            let eye = if at > 0.0 && size < 1e4 {
+                DVec3::ZERO
+            } else {
+                c + nq * 3.0 * size
+            };
+            let scene = load_scene(&mesh_scene(eye, c, &pos, &[[0, 1, 2], [0, 2, 3]]));
+            let (p0, p2) = (d(v(pos[0] - scene.origin)), d(v(pos[2] - scene.origin)));
+            let mut m = 0u64;
+            let n = 50_000;
+            for _ in 0..n {
+                let target = d(v(p0 + (p2 - p0) * rng.range(1e-3, 1.0 - 1e-3)));
+                let side = if rng.f64() < 0.5 { nq } else { -nq };
+                let origin =
+                    target + rng.in_cone(side, 80f64.to_radians()) * size * rng.range(0.5, 3.0);
+                let ray = ray_to(origin, target);
+                let tol =
+                    1e-3 * size + 8.0 * UNIT_ROUNDOFF as f64 * 2.0 * target.abs().max_element();
+                match scene.closest_hit(&ray, INF) {
+                    Some((h, _)) if (d(h.point) - target).length() < tol => {}
+                    _ => m += 1,
+                }
+            }
+            // In f32 a 10^-3 quad at 10^4 spans about one ulp: its corners, the aimed points and
+            // the ray origins all round by a good part of its size (not asserted, reported).
+            let wp = well_posed(size, at);
+            lines.push(format!(
+                "  quad diagonal size {size:.0e} at {at:.0e}: {m} misses of {n}{}",
+                if wp { "" } else { " (not well posed)" }
+            ));
+            if wp {
+                total += n;
+                misses += m;
+            } else {
+                ill_posed_misses += m;
+            }
+        }
+    }
+    for l in &lines {
+        println!("{l}");
+    }
+    println!(
+        "hard case 4: watertight: {misses} misses of {total} rays at shared vertices and edges \
+         (and {ill_posed_misses} on the quad that is not well posed)"
+    );
+    assert!(total >= 1_000_000);
+    assert_eq!(misses, 0, "no ray slips through a shared vertex or edge");
+}
