@@ -1,6 +1,8 @@
 import { defineConfig } from "@playwright/test";
 
 const port = 4319;
+// PW_BASE_URL=http://127.0.0.1:5173/ runs the specs against an already running server (e.g. npm start).
+const external = process.env.PW_BASE_URL;
 
 export default defineConfig({
   testDir: "e2e",
@@ -12,7 +14,7 @@ export default defineConfig({
   retries: 0,
   reporter: [["list"]],
   use: {
-    baseURL: `http://127.0.0.1:${port}/lab/`,
+    baseURL: external ?? `http://127.0.0.1:${port}/lab/`,
     browserName: "chromium",
     viewport: { width: 1440, height: 1000 },
     launchOptions: {
@@ -29,11 +31,13 @@ export default defineConfig({
     trace: "off",
     screenshot: "only-on-failure",
   },
-  webServer: {
-    // Serves the built site (npm test runs `vite build` first) from a sub-folder.
-    command: `node e2e/serve.mjs dist ${port}`,
-    url: `http://127.0.0.1:${port}/lab/`,
-    reuseExistingServer: false,
-    timeout: 30_000,
-  },
+  webServer: external
+    ? undefined
+    : {
+        // Serves the built site (npm test runs `vite build` first) from a sub-folder.
+        command: `node e2e/serve.mjs dist ${port}`,
+        url: `http://127.0.0.1:${port}/lab/`,
+        reuseExistingServer: false,
+        timeout: 30_000,
+      },
 });

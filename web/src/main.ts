@@ -324,10 +324,18 @@ async function loadScene(text: string): Promise<void> {
   renderInspect(false);
 }
 
+/** The inspection camera orbits the midpoint between the scene camera's eye and its target. */
+function orbitCentre(): Vec3 {
+  const c = info?.scene_camera ?? info?.camera;
+  if (!c) return [0, 0, 0];
+  return [(c.eye[0] + c.target[0]) / 2, (c.eye[1] + c.target[1]) / 2, (c.eye[2] + c.target[2]) / 2];
+}
+
 function defaultOrbit(si: SceneInfo): Orbit {
   const c = si.scene_camera ?? si.camera;
   const o = orbitOf(c.eye, c.target);
-  return { yaw: o.yaw + 55, pitch: Math.min(70, o.pitch + 18), distance: o.distance * 1.35 };
+  // From the side and above, far enough to see the eye, the image plane and the objects.
+  return { yaw: o.yaw + 70, pitch: Math.min(70, o.pitch + 28), distance: o.distance * 1.45 };
 }
 
 async function openLesson(l: Lesson | null, pixel: [number, number] | null): Promise<void> {
@@ -389,8 +397,7 @@ function startRender(): void {
 // ---------------------------------------------------------------------------------------------- inspection view
 function inspectSpec(w: number, h: number): CameraSpec {
   const c = info?.scene_camera ?? info?.camera;
-  const target: Vec3 = c ? c.target : [0, 0, 0];
-  return orbitCamera(target, orbit.yaw, orbit.pitch, orbit.distance, c?.fov_y_deg ?? 45, w, h);
+  return orbitCamera(orbitCentre(), orbit.yaw, orbit.pitch, orbit.distance, c?.fov_y_deg ?? 45, w, h);
 }
 const inspectCam = (): CameraInfo => cameraFrame(inspectSpec(inspectW, inspectH));
 const coarseCanvas = document.createElement("canvas");

@@ -1,0 +1,17 @@
+// Regenerates docs/screenshot.png for the README: UPDATE_SCREENSHOT=1 npx playwright test readme-screenshot
+import { test, waitRendered, waitTree } from "./fixtures";
+import { clickPixel, glassSpherePixel, repo, sceneInfo } from "./helpers";
+
+test("README screenshot", async ({ page }) => {
+  test.skip(!process.env.UPDATE_SCREENSHOT, "set UPDATE_SCREENSHOT=1 to regenerate docs/screenshot.png");
+  await page.setViewportSize({ width: 1360, height: 860 });
+  await page.emulateMedia({ colorScheme: "dark" });
+  await page.goto("./");
+  await waitRendered(page);
+  const { pixel } = glassSpherePixel(await sceneInfo(page), "classroom");
+  await clickPixel(page, pixel[0] + 18, pixel[1] - 30);
+  await waitTree(page, [pixel[0] + 18, pixel[1] - 30]);
+  await page.waitForFunction(() => document.getElementById("inspect-stack")?.dataset.renderState === "done");
+  await page.locator("[data-testid=ray-node][data-kind=transmitted] .node-row").first().hover();
+  await page.screenshot({ path: `${repo}/docs/screenshot.png` });
+});
