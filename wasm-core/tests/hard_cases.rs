@@ -661,3 +661,196 @@ fn hard_case_04_watertight() {
     assert!(total >= 1_000_000);
     assert_eq!(misses, 0, "no ray slips through a shared vertex or edge");
 }
+
+// ---------------------------------------------------------------------------------------------
+// 5. Degenerate, duplicate-vertex and needle triangles.
+// ---------------------------------------------------------------------------------------------
+
+fn finite_hit(h: &raytree::geometry::GeomHit) -> bool {
+    h.t.is_finite() && finite(h.point) && finite(h.p_error) && finite(h.front_normal)
+}
+
+/// Criterion, direct intersector: triangles whose vertices (as `Real`) are all equal, have two
+/// equal, or are exactly collinear are never hit, by rays aimed at their vertices, along their
+/// segment, through it in every direction, or lying along it, with any normal passed (unit, zero
+/// or NaN); needle triangles (one edge 10^-2 … 10^-7 of the other two, or a vertex 10^-7 from
+/// another) hit only rays whose line passes within a few ulps of them (distance in f64), every
+/// hit is finite with its point on the triangle, and every ray crossing a needle 100 tolerances
+/// inside its edges hits it (with both `t > 0` tests). Scene path: a mesh with degenerate faces
+/// loads, the degenerate faces are skipped, and every tree is finite.
+#[test]
+fn hard_case_05_degenerate_triangles() {
+    let mut rng = Pcg::new(0x05);
+    let normals = [V3::Z, V3::ZERO, V3::splat(Real::NAN)];
+    let (mut deg_rays, mut deg_hits) = (0u64, 0u64);
+    let (mut needle_rays, mut needle_hits, mut false_hits, mut non_finite, mut off_triangle) =
+        (0u64, 0u64, 0u64, 0u64, 0u64);
+    let (mut clear_rays, mut clear_misses) = (0u64, 0u64);
+    for &at in &[0.0, 1.0, 1e4] {
+        for &size in &[1e-3f64, 1.0, 1e3] {
+            let base = DVec3::new(0.3, -0.7, 0.5) * at;
+            // Exactly representable vertices: the step is a power of two at least 16 ulps of the
+            // base and the base a multiple of 1/16 of it, so b + e/2, b + e and b + 2e are exact
+            // and collinear (far from the origin the 10^-3 step grows to a few 10^-2 in f32).
+            let m = base.abs().max_element() as Real;
+            let ulp = (m.next_up() - m) as f64;
+            let step = (2f64).powi(size.max(16.0 * ulp).log2().ceil() as i32);
+            let q = step / 16.0;
+            let b = (base / q).round() * q;
+            let e = DVec3::new(0.75, -0.5, 0.375) * step;
+            let degenerate: [[DVec3; 3]; 6] = [
+                [b, b, b],
+                [b, b, b + e],
+                [b + e, b, b],
+                [b, b + e, b],
+                [b, b + e, b + e * 2.0],
+                [b + e * 2.0, b, b + e * 0.5],
+            ];
+            for p in degenerate {
+                let pv = p.map(v);
+                assert!(
+                    pv.iter().zip(p.iter()).all(|(a, b)| d(*a) == *b),
+                    "exact vertices"
+                );
+                for normal in normals {
+                    let shape = Shape::Triangle { p: pv, normal };
+                    for _ in 0..2_000 {
+                        let target = match rng.below(3) {
+                            0 => p[rng.below(3)],
+                            1 => b + e * rng.range(-0.5, 2.5),
+                            _ => b + e * rng.f64() + rng.unit() * size * 1e-6,
+                        };
+                        let origin = match rng.below(4) {
+                            // Along the segment's own line.
+                            0 => b - e * rng.range(1.0, 5.0),
+                            _ => target + rng.unit() * size * rng.range(0.5, 5.0),
+                        };
+                        let ray = ray_to(origin, target);
+                        deg_rays += 1;
+                        let h1 = shape.intersect(&ray, INF);
+                        let h2 = shape.intersect_with(&ray, INF, false);
+                        if h1.is_some() || h2.is_some() {
+                            deg_hits += 1;
+                        }
+                    }
+                }
+            }
+            // Needles.
+            for k in 2..=7 {
+                let w = size * 10f64.powi(-k);
+                let (t1, t2) = frame(e.normalize());
+                let needles = [
+                    [base, base + e, base + e * 0.5 + t1 * w],
+                    [base, base + e, base + t2 * w],
+                    [base, base + t1 * w, base + e],
+                ];
+                for p in needles {
+                    let Some((shape, pd)) = triangle(p) else {
+                        continue;
+                    };
+                    let scale = pd.iter().map(|q| q.abs().max_element()).fold(0.0, f64::max);
+                    let tol = 16.0 * UNIT_ROUNDOFF as f64 * (scale + size);
+                    for _ in 0..2_000 {
+                        let (a, c) = (rng.range(-0.2, 1.2), rng.range(-0.5, 1.5));
+                        let target = pd[0]
+                            + (pd[1] - pd[0]) * a
+                            + (pd[2] - pd[0]) * c * a.abs()
+                            + rng.unit() * w * rng.range(0.0, 2.0);
+                        let origin = target + rng.unit() * size * rng.range(0.5, 5.0);
+                        let ray = ray_to(origin, target);
+                        needle_rays += 1;
+                        let dist = line_triangle_distance(&ray, &pd);
+                        // A clear hit: the f64 line crosses the triangle at least 100 tolerances
+                        // inside every edge, and well in front of the origin.
+                        let clear = match tri_ref(&ray, &pd) {
+                            Some((t, u, w))
+                                if t > 0.01 * size
+                                    && (0.0..=1.0).contains(&u)
+                                    && (0.0..=1.0).contains(&w)
+                                    && u + w <= 1.0 =>
+                            {
+                                let x = d(ray.origin) + d(ray.dir) * t;
+                                (0..3).all(|k| {
+                                    segment_point_distance(pd[k], pd[(k + 1) % 3], x) > 100.0 * tol
+                                })
+                            }
+                            _ => false,
+                        };
+                        clear_rays += u64::from(clear);
+                        for conservative in [true, false] {
+                            if let Some(h) = shape.intersect_with(&ray, INF, conservative) {
+                                needle_hits += 1;
+                                if !finite_hit(&h) {
+                                    non_finite += 1;
+                                }
+                                if dist > tol {
+                                    false_hits += 1;
+                                }
+                                if point_triangle_distance(d(h.point), &pd) > tol {
+                                    off_triangle += 1;
+                                }
+                            } else if clear {
+                                clear_misses += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // Scene path: degenerate faces in a mesh are skipped at load and never hit.
+    let sj = json!({
+        "camera": {"eye": [0.3, 0.2, 3], "target": [0.3, 0.2, 0], "up": [0, 1, 0],
+                   "fov_y_deg": 60, "width": 24, "height": 24},
+        "lights": [{"position": [1, 2, 3], "color": [1, 1, 1]}],
+        "materials": {"m": {"ambient": 0.2, "diffuse": 0.7, "specular": 0.3, "transmission": 0.2, "ior": 1.3}},
+        "objects": [{"type": "mesh", "material": "m",
+            "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0], [0.5, 1e-7, 0], [1, 1, 0]],
+            "triangles": [[0, 1, 2], [0, 0, 2], [0, 1, 3], [1, 4, 0], [1, 5, 2], [2, 2, 2]]}]
+    });
+    let loaded = raytree::scene::load(&sj.to_string()).expect("the mesh loads");
+    let scene = loaded.scene;
+    let kept: Vec<u32> = scene.prims.iter().map(|p| p.triangle).collect();
+    let opts = raytree::options::RenderOptions::default();
+    let mut trees = 0;
+    for y in 0..24 {
+        for x in 0..24 {
+            let tree = trace_tree(&scene, &opts, &scene.camera, x, y);
+            for n in tree.walk() {
+                assert!(
+                    n.color.iter().all(|c| c.is_finite()),
+                    "finite colour at {x},{y}"
+                );
+                if let Some(h) = &n.hit {
+                    assert!(h.point.iter().chain(h.normal.iter()).all(|c| c.is_finite()));
+                    let tri = h.triangle.expect("a mesh triangle");
+                    assert!(
+                        ![1, 2, 5].contains(&tri),
+                        "degenerate face {tri} hit at {x},{y}"
+                    );
+                }
+            }
+            trees += 1;
+        }
+    }
+    println!(
+        "hard case 5: degenerate triangles: {deg_hits} hits of {deg_rays} rays; needles: \
+         {needle_hits} hits of {needle_rays} rays (both t tests), {false_hits} false (line farther \
+         than a few ulps), {off_triangle} points off the triangle, {non_finite} non-finite, \
+         {clear_misses} misses of {clear_rays} clear hits; \
+         scene mesh kept faces {kept:?}, warnings {}, {trees} finite trees",
+        loaded.warnings.len()
+    );
+    assert_eq!(deg_hits, 0, "degenerate triangles are never hit");
+    assert_eq!(non_finite, 0, "no NaN or infinity in a hit");
+    assert_eq!(false_hits, 0, "needles: no hit where the ray misses");
+    assert_eq!(
+        off_triangle, 0,
+        "needles: the hit point lies on the triangle"
+    );
+    assert_eq!(
+        clear_misses, 0,
+        "needles: a ray through the clear inside hits"
+    );
+    assert!(!kept.contains(&1) && !kept.contains(&2) && !kept.contains(&5));
+}

@@ -91,10 +91,8 @@ pub fn intersect(
     let (b0, b1, b2) = (e0 * inv_det, e1 * inv_det, e2 * inv_det);
     let t = t_scaled * inv_det;
 
-    // Conservative t > 0: reject hits closer than the bound on t's rounding error.
-    if !conservative {
-        return (t > 0.0).then(|| hit_at(p, normal, b0, b1, b2, t));
-    }
+    // pbrt-v4's bounds (§6.8.4) on the rounding error of the sheared coordinates and of each
+    // edge function.
     let max_zt = V3::new(p0t.z, p1t.z, p2t.z).abs().max_element();
     let delta_z = gamma(3) * max_zt;
     let max_xt = V3::new(p0t.x, p1t.x, p2t.x).abs().max_element();
@@ -102,6 +100,21 @@ pub fn intersect(
     let delta_x = gamma(5) * (max_xt + max_zt);
     let delta_y = gamma(5) * (max_yt + max_zt);
     let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    // A triangle whose projected area `det` is within the edge functions' rounding error is
+    // degenerate as far as this ray can tell (coincident or collinear vertices, or seen exactly
+    // edge-on): the signs of its edge functions are noise. Without this test the plain `t > 0`
+    // mode hit exactly collinear triangles for rays passing through their segment (hard case 5:
+    // 11860 of 324000 rays). Not an epsilon: the bound scales with the coordinates. The
+    // conservative test below implies it (t ≤ max_zt, so t > delta_t needs |det| > 3·delta_e),
+    // so it changes nothing there, and the plain mode's self-hits on real triangles still show.
+    if !(det.abs() > 3.0 * delta_e) {
+        return None;
+    }
+
+    // Conservative t > 0: reject hits closer than the bound on t's rounding error.
+    if !conservative {
+        return (t > 0.0).then(|| hit_at(p, normal, b0, b1, b2, t));
+    }
     let max_e = V3::new(e0, e1, e2).abs().max_element();
     let delta_t =
         3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();

@@ -162,49 +162,26 @@ pub fn tri_ref(ray: &Ray, p: &[DVec3; 3]) -> Option<(f64, f64, f64)> {
     Some((t, u, w))
 }
 
-/// Distance (f64) from point `q` to the closed triangle `p` (Ericson, Real-Time Collision
-/// Detection §5.1.5).
+/// Distance (f64) from point `q` to the closed triangle `p`: the distance to its plane when `q`
+/// projects inside it, else to the nearest edge. (Written with edge tests rather than
+/// Ericson's Voronoi-region form, whose cancellations lose the answer on needle triangles.)
 pub fn point_triangle_distance(q: DVec3, p: &[DVec3; 3]) -> f64 {
-    let (a, b, c) = (p[0], p[1], p[2]);
-    let ab = b - a;
-    let ac = c - a;
-    let ap = q - a;
-    let d1 = ab.dot(ap);
-    let d2 = ac.dot(ap);
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return (q - a).length();
+    let n = (p[1] - p[0]).cross(p[2] - p[0]);
+    let edges = (0..3)
+        .map(|k| segment_point_distance(p[k], p[(k + 1) % 3], q))
+        .fold(f64::INFINITY, f64::min);
+    if !(n.length() > 0.0) {
+        return edges;
     }
-    let bp = q - b;
-    let d3 = ab.dot(bp);
-    let d4 = ac.dot(bp);
-    if d3 >= 0.0 && d4 <= d3 {
-        return (q - b).length();
+    let inside = (0..3).all(|k| {
+        let (a, b) = (p[k], p[(k + 1) % 3]);
+        (b - a).cross(q - a).dot(n) >= 0.0
+    });
+    if inside {
+        ((q - p[0]).dot(n) / n.length()).abs().min(edges)
+    } else {
+        edges
     }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let t = d1 / (d1 - d3);
-        return (q - (a + ab * t)).length();
-    }
-    let cp = q - c;
-    let d5 = ab.dot(cp);
-    let d6 = ac.dot(cp);
-    if d6 >= 0.0 && d5 <= d6 {
-        return (q - c).length();
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let t = d2 / (d2 - d6);
-        return (q - (a + ac * t)).length();
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return (q - (b + (c - b) * t)).length();
-    }
-    let denom = 1.0 / (va + vb + vc);
-    let vv = vb * denom;
-    let ww = vc * denom;
-    (q - (a + ab * vv + ac * ww)).length()
 }
 
 /// Distance (f64) from the segment [a, b] to point `c`.
@@ -339,4 +316,34 @@ pub fn load_scene(v: &serde_json::Value) -> raytree::scene::Scene {
         Ok(l) => l.scene,
         Err(r) => panic!("scene does not load: {:?}", r.errors),
     }
+}
+
+/// Distance (f64) between the line through `o` along `dir` and the segment [a, b].
+pub fn line_segment_distance(o: DVec3, dir: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let u = dir.normalize();
+    let e = b - a;
+    // Project onto the plane perpendicular to the line: the distance is that of the origin
+    // (the line's trace) to the projected segment.
+    let pa = (a - o) - u * (a - o).dot(u);
+    let pe = e - u * e.dot(u);
+    let ee = pe.dot(pe);
+    let s = if ee > 0.0 {
+        (-pa.dot(pe) / ee).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (pa + pe * s).length()
+}
+
+/// Distance (f64) between the line of `ray` and the closed triangle `p` (0 if it crosses it).
+pub fn line_triangle_distance(ray: &Ray, p: &[DVec3; 3]) -> f64 {
+    if let Some((_, u, w)) = tri_ref(ray, p) {
+        if u >= 0.0 && w >= 0.0 && u + w <= 1.0 {
+            return 0.0;
+        }
+    }
+    let (o, dir) = (d(ray.origin), d(ray.dir));
+    (0..3)
+        .map(|k| line_segment_distance(o, dir, p[k], p[(k + 1) % 3]))
+        .fold(f64::INFINITY, f64::min)
 }
