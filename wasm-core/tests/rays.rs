@@ -78,7 +78,11 @@ fn reflected_weight_is_parent_weight_times_specular_per_channel() {
         assert_eq!(n.depth as usize, k);
         assert_vclose(n.weight, w, 1e-6, &format!("weight at depth {k}"));
         // The object at depth k: the sphere at even depths, the plane at odd ones.
-        let ks = if k % 2 == 0 { v(S1) } else { DVec3::splat(S2) };
+        let ks = if k.is_multiple_of(2) {
+            v(S1)
+        } else {
+            DVec3::splat(S2)
+        };
         w *= ks;
     }
     assert_vclose(t.weight, DVec3::ONE, 0.0, "the primary ray's weight is 1");
@@ -574,8 +578,20 @@ fn epsilon_in_the_scene_file_sets_the_fixed_offset() {
 /// plus ks·(the next colour) for every cast reflection; `cast` is how many bounces are cast.
 fn chain_colour(cast: usize) -> DVec3 {
     let ia = DVec3::new(0.5, 0.6, 0.7);
-    let own = |k: usize| if k % 2 == 0 { 0.1 * ia } else { 0.2 * ia };
-    let ks = |k: usize| if k % 2 == 0 { v(S1) } else { DVec3::splat(S2) };
+    let own = |k: usize| {
+        if k.is_multiple_of(2) {
+            0.1 * ia
+        } else {
+            0.2 * ia
+        }
+    };
+    let ks = |k: usize| {
+        if k.is_multiple_of(2) {
+            v(S1)
+        } else {
+            DVec3::splat(S2)
+        }
+    };
     let mut c = own(cast);
     for k in (0..cast).rev() {
         c = own(k) + ks(k) * c;
@@ -823,4 +839,70 @@ fn ray_counts_equal_the_cast_nodes_of_the_trees_of_every_tile() {
     }
     assert_eq!(total.primary, (w * h) as u64);
     assert!(total.transmitted > 0);
+}
+
+/// A glass rod 0.1 × 10 × 0.1 seen from below its end: every ray that enters it is inside a closed
+/// box and must meet the box again (to leave, or to reflect internally).
+fn glass_rod() -> Value {
+    json!({
+        "camera": {"eye": [0.3, -2, 0.4], "target": [0, 0, 0], "up": [0, 1, 0.01], "fov_y_deg": 6, "width": 64, "height": 64},
+        "background": [0.1, 0.2, 0.3],
+        "materials": {"glass": {"transmission": 0.9, "ior": 1.5}},
+        "objects": [{"type": "box", "min": [-0.05, 0, -0.05], "max": [0.05, 10, 0.05], "material": "glass"}]
+    })
+}
+
+/// (rays cast inside the rod, rays that met nothing) over the whole image.
+fn rod_leaks(s: &raytree::Session) -> (usize, Vec<(u32, u32)>) {
+    let (mut inside, mut leaks) = (0, Vec::new());
+    for y in 0..s.height() {
+        for x in 0..s.width() {
+            let t = tree(s, x, y);
+            for (n, p) in nodes_with_parent(&t) {
+                let (Some(p), None) = (p, n.pruned) else {
+                    continue;
+                };
+                let ph = hit(p);
+                let inward = (n.kind == "transmitted" && ph.entering)
+                    || (n.kind == "reflected" && !ph.entering);
+                if inward {
+                    inside += 1;
+                    if n.hit.is_none() {
+                        leaks.push((x, y));
+                    }
+                }
+            }
+        }
+    }
+    (inside, leaks)
+}
+
+#[test]
+fn with_a_fixed_offset_rays_inside_a_glass_rod_find_their_way_out() {
+    let mut s = session(&glass_rod());
+    s.set_options(r#"{"offset": "fixed", "epsilon": 0.0001}"#)
+        .unwrap();
+    let (inside, leaks) = rod_leaks(&s);
+    assert!(inside > 1000);
+    assert!(
+        leaks.is_empty(),
+        "{} of {inside} leaked: {leaks:?}",
+        leaks.len()
+    );
+}
+
+#[test]
+#[ignore = "bug: triangle.rs's conservative t > 0 bound (delta_t) grows with the triangle's extent \
+            along the ray, so inside a long thin box the exit face is rejected when it is near and \
+            the transmitted ray escapes without a hit (robust offset only)"]
+fn a_ray_inside_a_glass_rod_always_finds_its_way_out() {
+    let s = session(&glass_rod()); // robust offset
+    let (inside, leaks) = rod_leaks(&s);
+    assert!(inside > 1000);
+    assert!(
+        leaks.is_empty(),
+        "{} of {inside} leaked, e.g. pixels {:?}",
+        leaks.len(),
+        &leaks[..leaks.len().min(5)]
+    );
 }
