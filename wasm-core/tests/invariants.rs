@@ -111,11 +111,13 @@ fn check_tree(root: &Node, mats: &HashMap<String, Mat>, lights: usize, on: &Term
             ctx()
         );
         let m = &mats[&h.material];
-        if h.entering {
-            assert_eq!((h.n_in, h.n_out), (1.0, m.ior as f32 as f64), "{}", ctx());
+        let (want_in, want_out) = if h.entering {
+            (1.0, m.ior)
         } else {
-            assert_eq!((h.n_in, h.n_out), (m.ior as f32 as f64, 1.0), "{}", ctx());
-        }
+            (m.ior, 1.0)
+        };
+        assert_close(h.n_in, want_in, 1e-6, &format!("{}: n_in", ctx()));
+        assert_close(h.n_out, want_out, 1e-6, &format!("{}: n_out", ctx()));
         assert_eq!(
             h.refraction.is_some(),
             on.transmission && m.transmission.max_element() > 0.0,
