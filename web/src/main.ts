@@ -296,6 +296,9 @@ async function loadScene(text: string): Promise<void> {
     imageCanvas.width = 512;
     imageCanvas.height = 256;
     paintMessage(imageCtx, "The scene has errors (see above)");
+    inspectCanvas.width = 384;
+    inspectCanvas.height = 192;
+    paintMessage(inspectCtx, "No view: the scene has errors");
     setTree(null, "No tree: the scene has errors.");
     renderStats.textContent = "";
     return;
