@@ -24,13 +24,21 @@ pub struct Refraction {
 
 /// Snell's law: `n_in sin θin = n_out sin θout`. TIR is decided before any square root, and the
 /// cosines are clamped so a grazing ray (cos θin slightly out of [0, 1] by rounding) yields no NaN.
+///
+/// The TIR test is `β²(1 − cos²θin) > 1` decided (nearly) exactly for the `beta` and `cos_in` it
+/// reports, and `cos θout` comes from the same accurate `1 − sin²θout`: see `snell_excess`.
 #[inline]
 pub fn refract(d: V3, n: V3, n_in: Real, n_out: Real) -> Refraction {
     let beta = n_in / n_out;
     let cos_in = (-d.dot(n)).clamp(0.0, 1.0);
-    let sin2_in = (1.0 - cos_in * cos_in).max(0.0);
-    let sin2_out = beta * beta * sin2_in;
-    if !(sin2_out <= 1.0) {
+    let excess = snell_excess(beta, cos_in);
+    // NaN (a NaN direction or normal) fails `<= 0`: no transmitted ray rather than a NaN one.
+    if !(excess <= 0.0) {
+        let mut sin2_out = (1.0 + excess) as Real;
+        // Rounding can bring a value just above 1 down to 1; keep `sin2_out > 1 ⇔ TIR`.
+        if sin2_out <= 1.0 {
+            sin2_out = crate::real::next_up(1.0);
+        }
         return Refraction {
             beta,
             cos_in,
@@ -38,7 +46,9 @@ pub fn refract(d: V3, n: V3, n_in: Real, n_out: Real) -> Refraction {
             dir: None,
         };
     }
-    let cos_out = (1.0 - sin2_out).max(0.0).sqrt();
+    let sin2_out = (1.0 + excess) as Real;
+    // cos²θout = 1 − sin²θout = −excess, without a second cancellation.
+    let cos_out = (-excess).sqrt() as Real;
     let t = beta * d + (beta * cos_in - cos_out) * n;
     Refraction {
         beta,
@@ -46,6 +56,28 @@ pub fn refract(d: V3, n: V3, n_in: Real, n_out: Real) -> Refraction {
         sin2_out,
         dir: Some(t.normalize()),
     }
+}
+
+/// `β²(1 − cos²) − 1`, whose sign decides total internal reflection (positive: TIR).
+///
+/// In f32, `1 − cos²` cancels badly near grazing and near 1: with β = 1.0001 the f32 test was
+/// off by up to ~2000 ulps of the cosine, and for β = 1.5 by a few (hard case 6: 6013 of 66138
+/// decisions near the critical angle differed from the exact predicate). Here it is evaluated
+/// in f64 with error-free transformations: for f32 inputs β² and cos² are exact in f64, the
+/// rounding of `1 − cos²` is recovered by Fast2Sum and that of the product by its FMA residual,
+/// and `p − 1` is exact near the boundary (Sterbenz), so the sign is exact but for terms of
+/// relative size ~2^-100. In the f64 build the same expression is f64 with compensations.
+#[inline]
+fn snell_excess(beta: Real, cos_in: Real) -> f64 {
+    let b = beta as f64;
+    let c = cos_in as f64;
+    let b2 = b * b;
+    let c2 = c * c;
+    let s = 1.0 - c2;
+    let s_err = -c2 - (s - 1.0);
+    let p = b2 * s;
+    let p_err = b2.mul_add(s, -p);
+    (p - 1.0) + (p_err + b2 * s_err)
 }
 
 #[cfg(test)]

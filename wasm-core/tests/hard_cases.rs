@@ -854,3 +854,179 @@ fn hard_case_05_degenerate_triangles() {
     );
     assert!(!kept.contains(&1) && !kept.contains(&2) && !kept.contains(&5));
 }
+
+// ---------------------------------------------------------------------------------------------
+// 6. Critical angle and grazing incidence.
+// ---------------------------------------------------------------------------------------------
+
+/// The reference TIR predicate `β²(1 − cos²) > 1`, evaluated from the `Real` values the
+/// implementation decided on (its `beta` and its clamped `cos_in`). In the f32 build it is exact:
+/// β² and cos² of f32 values are exact in f64, so is 1 − cos² for cos² ≥ 1/128 (Sterbenz; every
+/// β ≥ 1.0001 here has its critical cosine far above that), and the one rounding left, of the
+/// product, is undone by its FMA residual. In the f64 build it is the same expression in f64.
+fn tir_reference(beta: Real, cos_in: Real) -> bool {
+    let b2 = beta as f64 * beta as f64;
+    let c = cos_in as f64;
+    let s2 = 1.0 - c * c;
+    let p = b2 * s2;
+    let residual = b2.mul_add(s2, -p);
+    p > 1.0 || (p == 1.0 && residual > 0.0)
+}
+
+/// The same predicate in exact integer arithmetic for f32 inputs (`β = mb·2^eb`, `cos = mc·2^ec`:
+/// `β²(1 − cos²) > 1 ⇔ mb²·(2^E − mc²) > 2^(E − 2eb)` with `E = −2ec`), when it fits in u128
+/// (cos ≥ 2^-16); `None` otherwise. It checks `tir_reference` itself.
+#[cfg(not(feature = "f64"))]
+fn tir_exact(beta: f32, c: f32) -> Option<bool> {
+    fn decode(x: f32) -> (u128, i32) {
+        let bits = x.to_bits();
+        let exp = ((bits >> 23) & 0xff) as i32;
+        let frac = (bits & 0x7f_ffff) as u128;
+        if exp == 0 {
+            (frac, -149)
+        } else {
+            (frac | 0x80_0000, exp - 150)
+        }
+    }
+    if !(beta > 1.0) || c >= 1.0 {
+        return Some(false);
+    }
+    if c < 2f32.powi(-16) {
+        return None;
+    }
+    let (mb, eb) = decode(beta);
+    let (mc, ec) = decode(c);
+    let e = -2 * ec;
+    let rhs = e - 2 * eb;
+    if !(0..=80).contains(&e) || !(0..=127).contains(&rhs) {
+        return None;
+    }
+    Some(mb * mb * ((1u128 << e) - mc * mc) > (1u128 << rhs))
+}
+
+#[cfg(feature = "f64")]
+fn tir_exact(_beta: f64, _c: f64) -> Option<bool> {
+    None
+}
+
+/// Criterion: for β = n_in/n_out of 1.5, 1.33, 2.42, 1.0001 (TIR possible), 1 and 1/1.5, and
+/// cosines of the critical angle ±2000 ulps, ±0, tiny, 1, just above 1 (1 + 1…1000 ulps, a
+/// slightly long direction) and slightly negative, with the normal along an axis (so
+/// `cos_in` is exactly the cosine given) and along random unit normals: no NaN anywhere;
+/// `cos_in` is in [0, 1]; there is no transmitted direction exactly when `tir_reference` says
+/// `β²(1 − cos²θin) > 1` for the implementation's own `beta` and `cos_in` (in f32, with the
+/// reference itself checked against exact integer arithmetic wherever that fits), and then
+/// `sin2_out > 1`; a transmitted direction is unit (within 8 ulps), on the far side
+/// (`t·n ≤ 8 ulps`) and obeys Snell (`|sin θout − β sin θin| ≤ 10^-5`, in f64).
+#[test]
+fn hard_case_06_critical_angle_and_grazing() {
+    let mut rng = Pcg::new(0x06);
+    let pairs: [(Real, Real); 6] = [
+        (1.5, 1.0),
+        (1.33, 1.0),
+        (2.42, 1.0),
+        (1.0001, 1.0),
+        (1.0, 1.0),
+        (1.0, 1.5),
+    ];
+    let eps = Real::EPSILON;
+    let (mut cases, mut nan, mut tir_wrong, mut not_unit, mut wrong_side, mut snell_off) =
+        (0u64, 0u64, 0u64, 0u64, 0u64, 0u64);
+    let mut tir_count = 0u64;
+    let mut exact_checked = 0u64;
+    for (n_in, n_out) in pairs {
+        let beta = n_in / n_out;
+        let mut cosines: Vec<Real> = vec![0.0, -0.0, Real::MIN_POSITIVE, 1e-30, 1.0, -1e-7, -1e-30];
+        let mut c = 1.0 as Real;
+        for _ in 0..1000 {
+            c = c.next_up();
+            cosines.push(c);
+        }
+        if beta > 1.0 {
+            let crit = (1.0 - 1.0 / (beta as f64 * beta as f64)).sqrt() as Real;
+            let (mut lo, mut hi) = (crit, crit);
+            cosines.push(crit);
+            for _ in 0..2000 {
+                lo = lo.next_down();
+                hi = hi.next_up();
+                cosines.push(lo);
+                cosines.push(hi);
+            }
+        }
+        for &cos in &cosines {
+            for variant in 0..3 {
+                // The normal: +Y exactly, or a random unit vector (twice).
+                let n = if variant == 0 {
+                    V3::Y
+                } else {
+                    v(rng.unit()).normalize()
+                };
+                let (tu, _) = frame(d(n));
+                let tu = v(tu);
+                let sin = (1.0 - (cos as f64).powi(2)).max(0.0).sqrt() as Real;
+                let dir = if variant == 0 {
+                    V3::new(sin, -cos, 0.0)
+                } else {
+                    -cos * n + sin * tu
+                };
+                let r = refract(dir, n, n_in, n_out);
+                cases += 1;
+                if r.beta.is_nan() || r.cos_in.is_nan() || r.sin2_out.is_nan() {
+                    nan += 1;
+                    continue;
+                }
+                assert!(
+                    (0.0..=1.0).contains(&r.cos_in),
+                    "cos_in {} in [0, 1]",
+                    r.cos_in
+                );
+                if variant == 0 && (0.0..=1.0).contains(&cos) {
+                    assert_eq!(r.cos_in, cos, "an axis normal gives cos_in exactly");
+                }
+                let tir = tir_reference(r.beta, r.cos_in);
+                if let Some(exact) = tir_exact(r.beta, r.cos_in) {
+                    exact_checked += 1;
+                    assert_eq!(exact, tir, "the f64 reference agrees with exact arithmetic");
+                }
+                if tir != r.dir.is_none() {
+                    tir_wrong += 1;
+                }
+                match r.dir {
+                    None => {
+                        tir_count += 1;
+                        assert!(r.sin2_out > 1.0, "TIR reports sin2_out > 1");
+                    }
+                    Some(t) => {
+                        if !finite(t) {
+                            nan += 1;
+                            continue;
+                        }
+                        if (d(t).length() - 1.0).abs() > 8.0 * eps as f64 {
+                            not_unit += 1;
+                        }
+                        if t.dot(n) > 8.0 * eps {
+                            wrong_side += 1;
+                        }
+                        let (dd, nd, td) = (d(dir).normalize(), d(n).normalize(), d(t).normalize());
+                        let sin_in = dd.cross(nd).length();
+                        let sin_out = td.cross(nd).length();
+                        if (sin_out - beta as f64 * sin_in).abs() > 1e-5 {
+                            snell_off += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    println!(
+        "hard case 6: {cases} refractions: {nan} NaN, {tir_wrong} TIR decisions differing from \
+         beta^2(1 - cos^2) > 1 ({tir_count} TIR), {not_unit} non-unit, {wrong_side} on the wrong \
+         side, {snell_off} off Snell's law; the reference checked in exact integer arithmetic on \
+         {exact_checked}"
+    );
+    assert_eq!(nan, 0, "no NaN");
+    assert_eq!(tir_wrong, 0, "TIR exactly when beta^2 (1 - cos^2) > 1");
+    assert_eq!(not_unit, 0, "unit refracted directions");
+    assert_eq!(wrong_side, 0, "refracted directions on the far side");
+    assert_eq!(snell_off, 0, "Snell's law");
+}
