@@ -1030,3 +1030,133 @@ fn hard_case_06_critical_angle_and_grazing() {
     assert_eq!(wrong_side, 0, "refracted directions on the far side");
     assert_eq!(snell_off, 0, "Snell's law");
 }
+
+// ---------------------------------------------------------------------------------------------
+// 7. A ray starting inside a sphere; rays tangent to a sphere.
+// ---------------------------------------------------------------------------------------------
+
+/// f64 roots of the (exactly represented) ray against the sphere, for the ray's own direction.
+fn sphere_roots(ray: &Ray, c: DVec3, r: f64) -> Option<(f64, f64)> {
+    let o = d(ray.origin);
+    let dd = d(ray.dir);
+    let f = o - c;
+    let a = dd.dot(dd);
+    let tc = -f.dot(dd) / a;
+    let perp = f + dd * tc;
+    let disc = r * r - perp.dot(perp);
+    if disc < 0.0 {
+        return None;
+    }
+    let h = disc.sqrt() / a.sqrt();
+    Some((tc - h, tc + h))
+}
+
+/// Criterion: spheres of radius 10^-3, 1, 10^4 at the origin and at 10^4 (where well posed).
+/// Rays from inside (the exact centre, anywhere, or 10^-4 … 10^-1 of the radius below the surface,
+/// judged after rounding): always a hit, at the far root (|t − t1| ≤ 10^-5 r + 8 ulps), leaving
+/// (`d·n > 0`). Rays along lines at r(1 ± 10^-k), k = 1…7, and exactly tangent: no NaN; a hit
+/// only on a line within 1 + 10^-5 of r, at the near root (within 4√u·r, the conditioning of a
+/// double root) and on the sphere; every line inside 1 − 10^-5 hits. Rays from outside pointing
+/// away never hit.
+#[test]
+fn hard_case_07_inside_and_tangent() {
+    let mut rng = Pcg::new(0x07);
+    let u = UNIT_ROUNDOFF as f64;
+    let (mut inside_rays, mut inside_bad, mut tangent_rays, mut tangent_bad, mut away_hits) =
+        (0u64, 0u64, 0u64, 0u64, 0u64);
+    let mut nan = 0u64;
+    for &r in &[1e-3, 1.0, 1e4] {
+        for &at in &[0.0, 1e4] {
+            if !well_posed(r, at) {
+                continue;
+            }
+            let c = d(v(DVec3::new(-0.48, 0.6, 0.64) * at));
+            let rr = r as Real as f64;
+            let shape = Shape::Sphere {
+                center: v(c),
+                radius: rr as Real,
+            };
+            let pos_ulps = 8.0 * u * (c.abs().max_element() + r);
+            for i in 0..20_000 {
+                // Inside.
+                let k = match i % 4 {
+                    0 => 0.0,
+                    1 => rng.f64().cbrt(),
+                    _ => 1.0 - 10f64.powf(-rng.range(1.0, 4.0)),
+                };
+                let origin = c + rng.unit() * rr * k;
+                let ray = Ray {
+                    origin: v(origin),
+                    dir: v(rng.unit()).normalize(),
+                };
+                let depth = 1.0 - (d(ray.origin) - c).length() / rr;
+                if depth >= 1e-4 {
+                    inside_rays += 1;
+                    let (_, t1) = sphere_roots(&ray, c, rr).expect("a line from inside");
+                    match shape.intersect(&ray, INF) {
+                        Some(h) if !finite_hit(&h) => nan += 1,
+                        Some(h)
+                            if (h.t as f64 - t1).abs() <= 1e-5 * r + pos_ulps
+                                && ray.dir.dot(h.front_normal) > 0.0 => {}
+                        _ => inside_bad += 1,
+                    }
+                }
+                // Tangent and nearly tangent lines, from outside.
+                let dir = rng.unit();
+                let (w, _) = frame(dir);
+                let kk = rng.below(8);
+                let rel = if kk == 0 {
+                    0.0
+                } else {
+                    let s = if rng.f64() < 0.5 { -1.0 } else { 1.0 };
+                    s * 10f64.powi(-(kk as i32))
+                };
+                let touch = c + w * rr * (1.0 + rel);
+                let ray = ray_to(touch - dir * rr * rng.range(1.5, 10.0), touch);
+                tangent_rays += 1;
+                let line = line_distance(&ray, c) / rr;
+                let hit = shape.intersect(&ray, INF);
+                if let Some(h) = &hit {
+                    if !finite_hit(h) {
+                        nan += 1;
+                        continue;
+                    }
+                }
+                let ok = match (hit, sphere_roots(&ray, c, rr)) {
+                    (None, _) => line >= 1.0 - 1e-5,
+                    (Some(_), None) => line <= 1.0 + 1e-5,
+                    (Some(h), Some((t0, _))) => {
+                        let on_sphere = ((d(h.point) - c).length() - rr).abs() <= pos_ulps;
+                        let near_root = (h.t as f64 - t0).abs() <= 4.0 * u.sqrt() * r + pos_ulps;
+                        on_sphere && near_root
+                    }
+                };
+                if !ok {
+                    tangent_bad += 1;
+                }
+                // From outside, pointing away.
+                let o = c + rng.unit() * rr * rng.range(1.01, 10.0);
+                let away = (o - c).normalize() + rng.unit() * 0.5;
+                let ray = Ray {
+                    origin: v(o),
+                    dir: v(away.normalize()),
+                };
+                if d(ray.dir).dot(d(ray.origin) - c) > 0.0 && shape.intersect(&ray, INF).is_some() {
+                    away_hits += 1;
+                }
+            }
+        }
+    }
+    println!(
+        "hard case 7: {inside_rays} rays from inside: {inside_bad} without the far root; \
+         {tangent_rays} tangent and near-tangent rays: {tangent_bad} wrong; {away_hits} hits \
+         pointing away; {nan} non-finite"
+    );
+    assert_eq!(nan, 0, "no NaN");
+    assert_eq!(inside_bad, 0, "from inside: the far root");
+    assert_eq!(
+        tangent_bad, 0,
+        "tangent: the near root or no hit, as the line says"
+    );
+    assert_eq!(away_hits, 0, "pointing away: no hit");
+}
