@@ -143,13 +143,18 @@ impl<'a> Tracer<'a> {
         }
         let use_diffuse = opts.terms.diffuse && any_positive(m.diffuse);
         let use_specular = opts.terms.specular && any_positive(m.specular);
+        let reflects = opts.terms.reflection && any_positive(m.specular);
+        // Shadow and reflected rays leave on the same side, so they share one offset origin.
+        let casts_shadows =
+            opts.terms.shadows && (use_diffuse || use_specular) && !scene.lights.is_empty();
+        let front_origin = if casts_shadows || reflects {
+            offset_origin(p, hit.p_error, n, opts.offset, opts.epsilon)
+        } else {
+            p
+        };
         if use_diffuse || use_specular {
             let v = -d;
-            let shadow_origin = if opts.terms.shadows {
-                offset_origin(p, hit.p_error, n, opts.offset, opts.epsilon)
-            } else {
-                p
-            };
+            let shadow_origin = if opts.terms.shadows { front_origin } else { p };
             for (i, light) in scene.lights.iter().enumerate() {
                 let to_light = light.position - p;
                 let dist = to_light.length();
@@ -209,17 +214,21 @@ impl<'a> Tracer<'a> {
                     if use_specular {
                         let r = 2.0 * n_dot_l * n - l;
                         let r_dot_v = r.dot(v).max(0.0);
-                        terms.specular += m.specular * light.color * r_dot_v.powf(m.shininess);
+                        // max(0, R·V)^shininess is 0 when R·V ≤ 0, except 0^0 = 1: skip only the
+                        // powf that cannot contribute.
+                        if r_dot_v > 0.0 || m.shininess == 0.0 {
+                            terms.specular += m.specular * light.color * r_dot_v.powf(m.shininess);
+                        }
                     }
                 }
             }
         }
 
         // The recursive term: reflected, then transmitted.
-        if opts.terms.reflection && any_positive(m.specular) {
+        if reflects {
             let w = weight * m.specular;
             let dir = reflect(d, n);
-            let origin = offset_origin(p, hit.p_error, n, opts.offset, opts.epsilon);
+            let origin = front_origin;
             match self.stop_reason(depth, w) {
                 Some(reason) => {
                     if R::ENABLED {
