@@ -1160,3 +1160,220 @@ fn hard_case_07_inside_and_tangent() {
     );
     assert_eq!(away_hits, 0, "pointing away: no hit");
 }
+
+// ---------------------------------------------------------------------------------------------
+// 8. A sphere resting on a plane; a light just above a plane.
+// ---------------------------------------------------------------------------------------------
+
+/// Whether the f64 segment from `p` to `light` is clearly blocked (`Some(true)`), clearly free
+/// (`Some(false)`) or within 10^-4 r of grazing the sphere (`None`).
+fn occluded(p: DVec3, light: DVec3, c: DVec3, r: f64) -> Option<bool> {
+    let dist = segment_point_distance(p, light, c);
+    if dist < r * (1.0 - 1e-4) {
+        Some(true)
+    } else if dist > r * (1.0 + 1e-4) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// Criterion, at scales 10^-3, 1, 10^4, at the origin and translated by 10^4 (scene JSON,
+/// re-centred on the eye). Sphere of radius S resting on the plane y = 0, light at
+/// (1.5, 4, 0.5)·S: (a) 40000 plane points at 10^-6 … 2 S from the contact point (log-uniform), each
+/// found by a ray hitting the plane and shadowed as the tracer does (offset from the hit, shadow
+/// ray to the light stopping 10^-4 short, `Scene::any_hit_with`): no point that the f64 segment
+/// says is blocked is lit (no leak into the contact shadow) and none it says is free is blocked;
+/// (b) in `trace_tree` of a 32×24 view of the contact from the shadow side, every primary hit
+/// on the plane has its shadow ray blocked exactly when the f64 segment is. Light 10^-2, 10^-3
+/// and 10^-4 S above an empty plane: (c) 10000 plane points within 10 heights of the foot of the
+/// light are lit, and (d) the pixel looking straight down at the foot of the light is lit in its
+/// `trace_tree` (shadow ray not blocked, diffuse > 0). All with `robust`; `fixed` (10^-4) and
+/// `none` counts are printed.
+#[test]
+fn hard_case_08_contact_shadow_and_low_light() {
+    let mut rng = Pcg::new(0x08);
+    let mut leaks = [0u64; 3];
+    let mut acne = [0u64; 3];
+    let mut dark_under_light = [0u64; 3];
+    let (mut points, mut low_points, mut tree_pixels, mut tree_wrong) = (0u64, 0u64, 0u64, 0u64);
+    let mut lit_trees = 0u64;
+    for &s in &[1e-3, 1.0, 1e4] {
+        for &at in &[0.0, 1e4] {
+            let t = DVec3::new(0.8, -0.6, 0.36) * at;
+            let centre = t + DVec3::new(0.0, s, 0.0);
+            let light = t + DVec3::new(1.5, 4.0, 0.5) * s;
+            let eye = t + DVec3::new(-4.0, 0.6, -0.3) * s;
+            let sj = json!({
+                "camera": {"eye": eye.to_array(), "target": (t + DVec3::new(-0.8, 0.0, 0.0) * s).to_array(),
+                           "up": [0, 1, 0], "fov_y_deg": 40, "width": 32, "height": 24},
+                "ambient": [0.1, 0.1, 0.1],
+                "lights": [{"position": light.to_array(), "color": [1, 1, 1]}],
+                "materials": {"m": {"ambient": 0.2, "diffuse": 0.7}},
+                "objects": [
+                    {"type": "plane", "point": t.to_array(), "normal": [0, 1, 0], "material": "m"},
+                    {"type": "sphere", "center": centre.to_array(), "radius": s, "material": "m"}],
+                "render": {"max_depth": 1, "min_contribution": 0, "epsilon": 1e-4}
+            });
+            let scene = load_scene(&sj);
+            let o = scene.origin;
+            let plane = scene.prims[0].shape;
+            let light_l = v(light - o);
+            let (cl, ll) = (centre - o, light - o);
+            // (a) Points near the contact, shadowed as the tracer does.
+            for _ in 0..40_000 {
+                let rho = rng.log_range(1e-6, 2.0) * s;
+                let phi = rng.range(0.0, std::f64::consts::TAU);
+                let target = t - o + DVec3::new(rho * phi.cos(), 0.0, rho * phi.sin());
+                let from = target + DVec3::new(0.3, 1.0, -0.2).normalize() * s * 0.5;
+                let ray = ray_to(from, target);
+                let Some(h) = plane.intersect(&ray, INF) else {
+                    continue;
+                };
+                let Some(truth) = occluded(d(h.point), ll, cl, s) else {
+                    continue;
+                };
+                points += 1;
+                let n = h.front_normal;
+                for (mi, &m) in METHODS.iter().enumerate() {
+                    let so = offset_origin(h.point, h.p_error, n, m, FIXED_EPSILON);
+                    let to = light_l - so;
+                    let dist = to.length();
+                    let sray = Ray {
+                        origin: so,
+                        dir: to / dist,
+                    };
+                    let blocked =
+                        scene.any_hit_with(&sray, dist * (1.0 - 1e-4), m == OffsetMethod::Robust);
+                    if truth && !blocked {
+                        leaks[mi] += 1;
+                    }
+                    if !truth && blocked {
+                        acne[mi] += 1;
+                    }
+                }
+            }
+            // (b) The tracer's own trees.
+            let opts = raytree::options::RenderOptions {
+                max_depth: 1,
+                ..Default::default()
+            };
+            for y in 0..24 {
+                for x in 0..32 {
+                    let tree = trace_tree(&scene, &opts, &scene.camera, x, y);
+                    let Some(hit) = &tree.hit else { continue };
+                    if hit.object != 0 {
+                        continue;
+                    }
+                    let p = DVec3::from(hit.point) - o;
+                    let Some(truth) = occluded(p, ll, cl, s) else {
+                        continue;
+                    };
+                    let sh = tree
+                        .children
+                        .iter()
+                        .find(|c| c.kind == "shadow")
+                        .expect("a shadow ray");
+                    tree_pixels += 1;
+                    if sh.blocked != Some(truth) {
+                        tree_wrong += 1;
+                    }
+                }
+            }
+            // (c), (d) A light just above an empty plane.
+            for &hk in &[1e-2, 1e-3, 1e-4] {
+                let h = hk * s;
+                let foot = t + DVec3::new(0.2, 0.0, -0.1) * s;
+                let lamp = foot + DVec3::new(0.0, h, 0.0);
+                let eye = foot + DVec3::new(0.0, 2.0 * s, 0.0);
+                let sj = json!({
+                    "camera": {"eye": eye.to_array(), "target": foot.to_array(), "up": [0, 0, -1],
+                               "fov_y_deg": 10, "width": 5, "height": 5},
+                    "lights": [{"position": lamp.to_array(), "color": [1, 1, 1]}],
+                    "materials": {"m": {"diffuse": 0.7}},
+                    "objects": [{"type": "plane", "point": t.to_array(), "normal": [0, 1, 0], "material": "m"}],
+                    "render": {"max_depth": 1, "min_contribution": 0, "epsilon": 1e-4}
+                });
+                let scene = load_scene(&sj);
+                let o = scene.origin;
+                let plane = scene.prims[0].shape;
+                let lamp_l = v(lamp - o);
+                for _ in 0..10_000 {
+                    let rho = if rng.f64() < 0.1 {
+                        0.0
+                    } else {
+                        rng.f64() * 10.0 * h
+                    };
+                    let phi = rng.range(0.0, std::f64::consts::TAU);
+                    let target = foot - o + DVec3::new(rho * phi.cos(), 0.0, rho * phi.sin());
+                    let ray = ray_to(DVec3::ZERO, target);
+                    let Some(hit) = plane.intersect(&ray, INF) else {
+                        continue;
+                    };
+                    low_points += 1;
+                    for (mi, &m) in METHODS.iter().enumerate() {
+                        let so = offset_origin(
+                            hit.point,
+                            hit.p_error,
+                            hit.front_normal,
+                            m,
+                            FIXED_EPSILON,
+                        );
+                        let to = lamp_l - so;
+                        let dist = to.length();
+                        let sray = Ray {
+                            origin: so,
+                            dir: to / dist,
+                        };
+                        if scene.any_hit_with(&sray, dist * (1.0 - 1e-4), m == OffsetMethod::Robust)
+                        {
+                            dark_under_light[mi] += 1;
+                        }
+                    }
+                }
+                let tree = trace_tree(&scene, &scene.render, &scene.camera, 2, 2);
+                let sh = tree
+                    .children
+                    .iter()
+                    .find(|c| c.kind == "shadow")
+                    .expect("a shadow ray");
+                let diffuse = tree.terms.as_ref().expect("terms").diffuse;
+                assert_eq!(
+                    sh.blocked,
+                    Some(false),
+                    "the foot of a light {hk} S above is lit (S = {s}, at {at})"
+                );
+                assert!(diffuse[0] > 0.0, "diffuse light at the foot of the lamp");
+                lit_trees += 1;
+            }
+        }
+    }
+    println!(
+        "hard case 8: contact shadow: {points} plane points: leaks robust {} fixed {} none {}; \
+         false shadows robust {} fixed {} none {}; trees: {tree_wrong} wrong of {tree_pixels} \
+         plane pixels; low light: {low_points} points, dark robust {} fixed {} none {}; \
+         {lit_trees} lamp-foot trees lit",
+        leaks[0],
+        leaks[1],
+        leaks[2],
+        acne[0],
+        acne[1],
+        acne[2],
+        dark_under_light[0],
+        dark_under_light[1],
+        dark_under_light[2]
+    );
+    assert_eq!(
+        leaks[0], 0,
+        "robust: no light leaks into the contact shadow"
+    );
+    assert_eq!(acne[0], 0, "robust: no false shadow near the contact");
+    assert_eq!(
+        tree_wrong, 0,
+        "trees: shadow rays blocked exactly where the segment is"
+    );
+    assert_eq!(
+        dark_under_light[0], 0,
+        "robust: the plane under a low light is lit"
+    );
+}
