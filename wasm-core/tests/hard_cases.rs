@@ -1377,3 +1377,140 @@ fn hard_case_08_contact_shadow_and_low_light() {
         "robust: the plane under a low light is lit"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// 9. NaN and infinite rays, zero directions.
+// ---------------------------------------------------------------------------------------------
+
+/// Criterion: every intersector (sphere, plane, triangle; both `t > 0` tests) and the scene's
+/// `closest_hit`/`any_hit` (brute force and BVH) return no hit for every ray whose origin or
+/// direction has a NaN or infinite component (each component and every pair of them, of both
+/// signs) or whose direction is zero (±0); and rays with denormal-sized directions return no
+/// hit or a finite one.
+#[test]
+fn hard_case_09_nan_and_infinite_rays() {
+    let specials = [Real::NAN, Real::INFINITY, Real::NEG_INFINITY];
+    let shapes = [
+        Shape::Sphere {
+            center: V3::new(0.0, 0.0, -3.0),
+            radius: 1.0,
+        },
+        Shape::Plane {
+            point: V3::new(0.0, -1.0, 0.0),
+            normal: V3::Y,
+        },
+        Shape::Plane {
+            point: V3::new(0.0, -1.0, 0.0),
+            normal: V3::new(1.0, 1.0, 1.0).normalize(),
+        },
+        Shape::Triangle {
+            p: [
+                V3::new(-1.0, -1.0, -3.0),
+                V3::new(1.0, -1.0, -3.0),
+                V3::new(0.0, 1.0, -3.0),
+            ],
+            normal: V3::Z,
+        },
+    ];
+    // A scene with enough triangles for a BVH, plus a plane and a sphere.
+    let (pos, tris) = icosphere(2);
+    let pos: Vec<DVec3> = pos
+        .iter()
+        .map(|p| *p + DVec3::new(0.0, 0.0, -3.0))
+        .collect();
+    let mut sj = mesh_scene(DVec3::ZERO, DVec3::new(0.0, 0.0, -3.0), &pos, &tris);
+    let objs = sj["objects"].as_array_mut().expect("objects");
+    objs.push(json!({"type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0], "material": "m"}));
+    objs.push(json!({"type": "sphere", "center": [2, 0, -3], "radius": 1, "material": "m"}));
+    let scene = load_scene(&sj);
+    assert!(scene.accel_info().0 == "bvh", "the scene uses its BVH");
+
+    let good_o = V3::new(0.1, 0.05, 0.0);
+    let good_d = V3::new(0.01, -0.02, -1.0).normalize();
+    let mut rays = Vec::new();
+    for &a in &specials {
+        for i in 0..3 {
+            for &b in &specials {
+                for j in 0..3 {
+                    let mut o = good_o;
+                    o[i] = a;
+                    if j != i {
+                        o[j] = b;
+                    }
+                    rays.push(Ray {
+                        origin: o,
+                        dir: good_d,
+                    });
+                    let mut dd = good_d;
+                    dd[i] = a;
+                    if j != i {
+                        dd[j] = b;
+                    }
+                    rays.push(Ray {
+                        origin: good_o,
+                        dir: dd,
+                    });
+                    rays.push(Ray { origin: o, dir: dd });
+                }
+            }
+        }
+    }
+    for z in [V3::ZERO, -V3::ZERO, V3::new(0.0, -0.0, 0.0)] {
+        rays.push(Ray {
+            origin: good_o,
+            dir: z,
+        });
+    }
+    let mut hits = 0u64;
+    let mut tested = 0u64;
+    for ray in &rays {
+        for shape in &shapes {
+            for conservative in [true, false] {
+                tested += 1;
+                if shape.intersect_with(ray, INF, conservative).is_some() {
+                    hits += 1;
+                }
+            }
+        }
+        for conservative in [true, false] {
+            tested += 2;
+            if scene.closest_hit_with(ray, INF, conservative).is_some() {
+                hits += 1;
+            }
+            if scene.any_hit_with(ray, INF, conservative) {
+                hits += 1;
+            }
+        }
+    }
+    // Denormal-sized directions: no hit or a finite hit.
+    let mut tiny_bad = 0u64;
+    for scale in [
+        Real::MIN_POSITIVE,
+        Real::MIN_POSITIVE * Real::EPSILON,
+        1e-30,
+    ] {
+        let ray = Ray {
+            origin: good_o,
+            dir: good_d * scale,
+        };
+        for shape in &shapes {
+            if let Some(h) = shape.intersect(&ray, INF) {
+                if !finite_hit(&h) {
+                    tiny_bad += 1;
+                }
+            }
+        }
+        if let Some((h, _)) = scene.closest_hit(&ray, INF) {
+            if !finite_hit(&h) {
+                tiny_bad += 1;
+            }
+        }
+    }
+    println!(
+        "hard case 9: {} NaN/infinite/zero rays, {tested} intersections: {hits} hits; \
+         denormal directions: {tiny_bad} non-finite hits",
+        rays.len()
+    );
+    assert_eq!(hits, 0, "no hit for NaN, infinite or zero rays");
+    assert_eq!(tiny_bad, 0, "denormal directions: no non-finite hit");
+}
