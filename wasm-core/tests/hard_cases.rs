@@ -1514,3 +1514,100 @@ fn hard_case_09_nan_and_infinite_rays() {
     assert_eq!(hits, 0, "no hit for NaN, infinite or zero rays");
     assert_eq!(tiny_bad, 0, "denormal directions: no non-finite hit");
 }
+
+// ---------------------------------------------------------------------------------------------
+// 10. Scale and translation invariance of the lesson scenes.
+// ---------------------------------------------------------------------------------------------
+
+/// Renders a scene JSON at 96×72 with the given offset method; returns RGBA8.
+fn render_json(mut sj: serde_json::Value, method: &str) -> Vec<u8> {
+    sj["camera"]["width"] = json!(96);
+    sj["camera"]["height"] = json!(72);
+    if sj.get("render").is_none() {
+        sj["render"] = json!({});
+    }
+    sj["render"]["offset"] = json!(method);
+    let scene = load_scene(&sj);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(8));
+    raytree::render::render_image(&scene, &scene.render, &scene.camera, threads).0
+}
+
+/// Share of pixels whose channels all differ by at most one 8-bit level.
+fn within_one_level(a: &[u8], b: &[u8]) -> f64 {
+    let px = a.len() / 4;
+    let ok = a
+        .chunks(4)
+        .zip(b.chunks(4))
+        .filter(|(p, q)| (0..3).all(|k| p[k].abs_diff(q[k]) <= 1))
+        .count();
+    ok as f64 / px as f64
+}
+
+/// Criterion: every `lessons/*/scene.json` (read at run time, rendered at 96×72 with its own
+/// render settings but `offset` forced to `robust`), with every position, centre, point, vertex,
+/// min/max, eye, target and light position mapped by p ↦ 10^-3·p, p ↦ 10^4·p and
+/// p ↦ p + (10^4, 10^4, 10^4), and both 10^-3 and + 10^4 at once (radii and `epsilon` scaled
+/// too), renders within one 8-bit level
+/// of the untransformed scene on at least 99.9 % of its pixels. The same share with `fixed`
+/// (epsilon scaled with the scene) is printed for comparison.
+#[test]
+fn hard_case_10_scale_and_translation_invariance() {
+    let lessons = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../lessons");
+    let mut files: Vec<_> = std::fs::read_dir(&lessons)
+        .expect("lessons/")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path().join("scene.json"))
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "lesson scenes found");
+    let transforms: [(&str, f64, [f64; 3]); 4] = [
+        ("x1e-3", 1e-3, [0.0; 3]),
+        ("x1e4", 1e4, [0.0; 3]),
+        ("+1e4", 1.0, [1e4; 3]),
+        ("x1e-3+1e4", 1e-3, [1e4; 3]),
+    ];
+    let mut worst = 1.0f64;
+    let mut worst_fixed = 1.0f64;
+    let mut lines = Vec::new();
+    let mut failures = Vec::new();
+    for f in &files {
+        let name = f
+            .parent()
+            .and_then(|p| p.file_name())
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let text = std::fs::read_to_string(f).expect("scene.json");
+        let original: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        let base = render_json(original.clone(), "robust");
+        let base_fixed = render_json(original.clone(), "fixed");
+        let mut line = format!("  {name:26}");
+        for (label, s, t) in transforms {
+            let mut sj = original.clone();
+            transform_scene(&mut sj, s, t);
+            let share = within_one_level(&base, &render_json(sj.clone(), "robust"));
+            let share_fixed = within_one_level(&base_fixed, &render_json(sj, "fixed"));
+            worst = worst.min(share);
+            worst_fixed = worst_fixed.min(share_fixed);
+            line += &format!(
+                " {label}: {:.2}% (fixed {:.2}%)",
+                100.0 * share,
+                100.0 * share_fixed
+            );
+            if share < 0.999 {
+                failures.push(format!("{name} {label}: {:.3}%", 100.0 * share));
+            }
+        }
+        lines.push(line);
+    }
+    for l in &lines {
+        println!("{l}");
+    }
+    println!(
+        "hard case 10: {} lesson scenes x 4 transforms: worst share within one level robust \
+         {:.3}% (fixed, epsilon scaled, {:.3}%)",
+        files.len(),
+        100.0 * worst,
+        100.0 * worst_fixed
+    );
+    assert!(failures.is_empty(), "below 99.9 %: {failures:?}");
+}
