@@ -2,7 +2,7 @@
 //! flattened depth-first (left child next to its parent), ordered traversal with early exit for
 //! closest hits and any-hit traversal for shadow rays. Planes are unbounded and stay outside it.
 
-use crate::geometry::{GeomHit, Prim, Ray, Shape};
+use crate::geometry::{Candidate, Prim, Ray, Shape};
 use crate::real::{gamma, Real, V3};
 
 /// Primitives per leaf at most; and the bin count of the SAH sweep.
@@ -237,21 +237,21 @@ impl Bvh {
         (t_near <= t_far).then_some(t_near)
     }
 
-    /// The closest hit among the BVH's primitives with `t < t_max`.
+    /// The nearest candidate among the BVH's primitives with `t < t_max` (not yet finished).
     #[inline]
-    pub fn closest_hit(
+    pub fn closest(
         &self,
         prims: &[Prim],
         ray: &Ray,
         t_max: Real,
         conservative: bool,
-    ) -> Option<(GeomHit, u32)> {
+    ) -> Option<(Candidate, u32)> {
         if self.nodes.is_empty() {
             return None;
         }
         let inv_dir = V3::ONE / ray.dir;
         let neg = [ray.dir.x < 0.0, ray.dir.y < 0.0, ray.dir.z < 0.0];
-        let mut best: Option<(GeomHit, u32)> = None;
+        let mut best: Option<(Candidate, u32)> = None;
         let mut t_best = t_max;
         let mut stack = [0u32; STACK];
         let mut sp = 0usize;
@@ -265,7 +265,7 @@ impl Bvh {
                         if let Some(h) =
                             prims[pi as usize]
                                 .shape
-                                .intersect_with(ray, t_best, conservative)
+                                .candidate(ray, t_best, conservative)
                         {
                             t_best = h.t;
                             best = Some((h, pi));
@@ -311,7 +311,7 @@ impl Bvh {
                     for &pi in &self.order[first..first + node.count as usize] {
                         if prims[pi as usize]
                             .shape
-                            .intersect_with(ray, t_max, conservative)
+                            .candidate(ray, t_max, conservative)
                             .is_some()
                         {
                             return true;

@@ -28,6 +28,14 @@ pub struct GeomHit {
     pub front_normal: V3,
 }
 
+/// A hit found but not yet made: the ray parameter and, for triangles, the barycentrics.
+/// Closest-hit search keeps only the nearest candidate and finishes it once.
+#[derive(Debug, Clone, Copy)]
+pub struct Candidate {
+    pub t: Real,
+    pub b: [Real; 3],
+}
+
 /// One intersectable shape, in local coordinates.
 #[derive(Debug, Clone, Copy)]
 pub enum Shape {
@@ -69,16 +77,31 @@ impl Shape {
     /// relies on the lecture's epsilon offset alone does (so its failures can be shown).
     #[inline]
     pub fn intersect_with(&self, ray: &Ray, t_max: Real, conservative: bool) -> Option<GeomHit> {
+        self.candidate(ray, t_max, conservative)
+            .and_then(|c| self.finish(ray, &c))
+    }
+
+    /// The nearest `t` in `(0, t_max)` (conservatively tested or not), without making the hit.
+    #[inline]
+    pub fn candidate(&self, ray: &Ray, t_max: Real, conservative: bool) -> Option<Candidate> {
         match *self {
             Shape::Sphere { center, radius } => {
-                sphere::intersect(ray, center, radius, t_max, conservative)
+                sphere::candidate(ray, center, radius, t_max, conservative)
             }
             Shape::Plane { point, normal } => {
-                plane::intersect(ray, point, normal, t_max, conservative)
+                plane::candidate(ray, point, normal, t_max, conservative)
             }
-            Shape::Triangle { p, normal } => {
-                triangle::intersect(ray, &p, normal, t_max, conservative)
-            }
+            Shape::Triangle { ref p, .. } => triangle::candidate(ray, p, t_max, conservative),
+        }
+    }
+
+    /// Makes the hit of a candidate this shape produced for `ray`.
+    #[inline]
+    pub fn finish(&self, ray: &Ray, c: &Candidate) -> Option<GeomHit> {
+        match *self {
+            Shape::Sphere { center, radius } => sphere::finish(ray, center, radius, c.t),
+            Shape::Plane { point, normal } => Some(plane::finish(ray, point, normal, c.t)),
+            Shape::Triangle { ref p, normal } => Some(triangle::finish(p, normal, c)),
         }
     }
 }

@@ -1,17 +1,18 @@
 //! Ray–plane intersection. The hit point is projected back onto the plane, so its error along
 //! the normal is a few ulps of the coordinates involved.
 
-use super::{GeomHit, Ray};
+use super::{Candidate, GeomHit, Ray};
 use crate::real::{gamma, Real, V3};
 
 /// `conservative`: reject hits within t's rounding error of 0 (see `Shape::intersect_with`).
-pub fn intersect(
+/// Only the ray parameter is computed here; `finish` makes the hit (closest-hit loops call it once).
+pub fn candidate(
     ray: &Ray,
     point: V3,
     normal: V3,
     t_max: Real,
     conservative: bool,
-) -> Option<GeomHit> {
+) -> Option<Candidate> {
     let denom = ray.dir.dot(normal);
     // Parallel rays (denom 0) and NaN both fail `!= 0`. The conservative test also asks that
     // the sign of `d·n` be certain, i.e. that it exceed its rounding error (two products and two
@@ -41,13 +42,19 @@ pub fn intersect(
     if !(t > t_err && t < t_max) {
         return None;
     }
+    Some(Candidate { t, b: [0.0; 3] })
+}
+
+/// The hit at `t`, projected back onto the plane.
+#[inline]
+pub fn finish(ray: &Ray, point: V3, normal: V3, t: Real) -> GeomHit {
     let p = ray.origin + t * ray.dir;
     let p = p - (p - point).dot(normal) * normal;
     let p_error = gamma(8) * (p.abs() + point.abs());
-    Some(GeomHit {
+    GeomHit {
         t,
         point: p,
         p_error,
         front_normal: normal,
-    })
+    }
 }

@@ -3,17 +3,18 @@
 //! spheres) and each root from the formula that avoids subtracting nearly equal numbers. The hit
 //! point is projected back onto the sphere, so its error bound is a few ulps of its magnitude.
 
-use super::{GeomHit, Ray};
+use super::{Candidate, GeomHit, Ray};
 use crate::real::{gamma, Real, V3};
 
 /// `conservative`: reject roots within their rounding error of 0 (see `Shape::intersect_with`).
-pub fn intersect(
+/// Only the root is computed here; `finish` makes the hit (closest-hit loops call it once).
+pub fn candidate(
     ray: &Ray,
     center: V3,
     radius: Real,
     t_max: Real,
     conservative: bool,
-) -> Option<GeomHit> {
+) -> Option<Candidate> {
     let d = ray.dir;
     let f = ray.origin - center;
     let a = d.dot(d);
@@ -51,6 +52,14 @@ pub fn intersect(
     if !(t < t_max) {
         return None;
     }
+    Some(Candidate { t, b: [0.0; 3] })
+}
+
+/// The hit at root `t`, projected back onto the sphere; `None` only if the hit is the centre.
+#[inline]
+pub fn finish(ray: &Ray, center: V3, radius: Real, t: Real) -> Option<GeomHit> {
+    let d = ray.dir;
+    let f = ray.origin - center;
     // The hit's offset from the centre, as `f + t·d` from the origin's offset `f` (computed once,
     // with the error of the small numbers near the sphere), not as `(origin + t·d) − center`:
     // for a sphere far from the local frame's origin that difference of two large coordinates

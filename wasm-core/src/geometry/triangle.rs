@@ -4,7 +4,7 @@
 //! between two triangles. No epsilon on the determinant; a degenerate triangle (det 0) is never hit,
 //! and the `t > 0` test is conservative by the error bound of pbrt-v4 §6.8.
 
-use super::{GeomHit, Ray};
+use super::{Candidate, GeomHit, Ray};
 use crate::real::{gamma, Real, V3};
 
 #[inline]
@@ -22,13 +22,8 @@ fn difference_of_products(a: Real, b: Real, c: Real, d: Real) -> Real {
 }
 
 /// `conservative`: reject hits within t's rounding error of 0 (see `Shape::intersect_with`).
-pub fn intersect(
-    ray: &Ray,
-    p: &[V3; 3],
-    normal: V3,
-    t_max: Real,
-    conservative: bool,
-) -> Option<GeomHit> {
+/// The ray parameter and barycentrics; `finish` makes the hit (closest-hit loops call it once).
+pub fn candidate(ray: &Ray, p: &[V3; 3], t_max: Real, conservative: bool) -> Option<Candidate> {
     let d_abs = ray.dir.abs();
     // Largest component of the direction becomes z; NaN directions fall through to a reject below.
     let kz = if d_abs.x > d_abs.y {
@@ -113,7 +108,7 @@ pub fn intersect(
 
     // Conservative t > 0: reject hits closer than the bound on t's rounding error.
     if !conservative {
-        return (t > 0.0).then(|| hit_at(p, normal, b0, b1, b2, t));
+        return (t > 0.0).then_some(Candidate { t, b: [b0, b1, b2] });
     }
     let max_e = V3::new(e0, e1, e2).abs().max_element();
     let delta_t =
@@ -122,12 +117,13 @@ pub fn intersect(
         return None;
     }
 
-    Some(hit_at(p, normal, b0, b1, b2, t))
+    Some(Candidate { t, b: [b0, b1, b2] })
 }
 
 /// The hit point from barycentrics, with pbrt-v4's bound on its error.
 #[inline]
-fn hit_at(p: &[V3; 3], normal: V3, b0: Real, b1: Real, b2: Real, t: Real) -> GeomHit {
+pub fn finish(p: &[V3; 3], normal: V3, c: &Candidate) -> GeomHit {
+    let (t, [b0, b1, b2]) = (c.t, c.b);
     let point = b0 * p[0] + b1 * p[1] + b2 * p[2];
     let p_error = gamma(7) * ((b0 * p[0]).abs() + (b1 * p[1]).abs() + (b2 * p[2]).abs());
     GeomHit {

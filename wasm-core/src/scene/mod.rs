@@ -12,7 +12,7 @@ pub mod reader;
 
 use crate::bvh::{is_bounded, Bvh};
 use crate::camera::{Camera, CameraSpec};
-use crate::geometry::{GeomHit, Prim, Ray};
+use crate::geometry::{Candidate, GeomHit, Prim, Ray};
 use crate::options::RenderOptions;
 use crate::real::{Real, WorldV3, V3};
 use serde::Serialize;
@@ -182,7 +182,8 @@ impl Scene {
         }
     }
 
-    /// `closest_hit` with the choice of a conservative or a plain `t > 0` test.
+    /// `closest_hit` with the choice of a conservative or a plain `t > 0` test. Candidates are
+    /// compared by `t` alone; only the nearest is made into a hit.
     #[inline]
     pub fn closest_hit_with(
         &self,
@@ -190,23 +191,24 @@ impl Scene {
         t_max: Real,
         conservative: bool,
     ) -> Option<(GeomHit, u32)> {
-        let mut best: Option<(GeomHit, u32)> = None;
+        let mut best: Option<(Candidate, u32)> = None;
         let mut t_best = t_max;
         for &i in &self.loose {
-            if let Some(h) = self.prims[i as usize]
+            if let Some(c) = self.prims[i as usize]
                 .shape
-                .intersect_with(ray, t_best, conservative)
+                .candidate(ray, t_best, conservative)
             {
-                t_best = h.t;
-                best = Some((h, i));
+                t_best = c.t;
+                best = Some((c, i));
             }
         }
         if let Some(bvh) = &self.bvh {
-            if let Some(hit) = bvh.closest_hit(&self.prims, ray, t_best, conservative) {
+            if let Some(hit) = bvh.closest(&self.prims, ray, t_best, conservative) {
                 best = Some(hit);
             }
         }
-        best
+        let (c, i) = best?;
+        self.prims[i as usize].shape.finish(ray, &c).map(|h| (h, i))
     }
 
     /// `any_hit` with the choice of a conservative or a plain `t > 0` test.
@@ -215,7 +217,7 @@ impl Scene {
         self.loose.iter().any(|&i| {
             self.prims[i as usize]
                 .shape
-                .intersect_with(ray, t_max, conservative)
+                .candidate(ray, t_max, conservative)
                 .is_some()
         }) || self
             .bvh
