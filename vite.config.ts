@@ -13,6 +13,13 @@ export default defineConfig({
     emptyOutDir: true,
     target: "es2022",
     assetsInlineLimit: 0,
+    rolldownOptions: {
+      // bench.html: the performance bench page (npm run bench:perf drives it; docs/performance.md).
+      input: {
+        main: fileURLToPath(new URL("web/index.html", import.meta.url)),
+        bench: fileURLToPath(new URL("web/bench.html", import.meta.url)),
+      },
+    },
   },
   worker: {
     format: "es",

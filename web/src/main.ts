@@ -6,6 +6,8 @@ import { diagnosticText, parseErrorText } from "./errors";
 import { type Lesson, loadCatalog } from "./lessons";
 import { RenderPool } from "./pool";
 import type { WorkerLike } from "./protocol";
+import { balancedTiles, coarsePass } from "./schedule";
+import { simdPreference, workerName } from "./simd";
 import { makeTiles } from "./tiles";
 import { colour, type FlatNode, findNode, flatten, num, prunedLabel, summary, vec } from "./tree";
 import {
@@ -83,11 +85,27 @@ let inspectW = INSPECT_MAX;
 let inspectH = INSPECT_MAX;
 let orbit: Orbit = { yaw: 0, pitch: 20, distance: 10 };
 
+/** ?simd=0 forces the plain wasm build, ?simd=1 the SIMD one; by default the workers detect it. */
+const simdPref = simdPreference(location.search);
+/** Which wasm build renders the image, shown next to the render stats. */
+const wasmBuild = document.createElement("span");
+wasmBuild.id = "wasm-build";
+wasmBuild.dataset.testid = "wasm-build";
+wasmBuild.className = "wasm-build";
+renderStats.after(wasmBuild);
+function showBuild(build: string): void {
+  wasmBuild.dataset.build = build;
+  wasmBuild.textContent = build === "simd" ? " · wasm SIMD" : build === "plain" ? " · wasm (no SIMD)" : "";
+  wasmBuild.title =
+    build === "simd"
+      ? "the tracer runs the wasm build compiled with +simd128 (?simd=0 forces the plain build)"
+      : "the tracer runs the plain wasm build";
+}
 const workerCount = state.workers ?? Math.max(1, Math.min(8, navigator.hardwareConcurrency || 2));
 const makeWorker = (): WorkerLike =>
   new Worker(new URL("./worker.ts", import.meta.url), {
     type: "module",
-    name: "raytree",
+    name: workerName("raytree", simdPref),
   }) as unknown as WorkerLike;
 const renderPool = new RenderPool(Array.from({ length: workerCount }, makeWorker));
 /** A separate tracer for clicks and for the inspection view, so neither waits for the main render. */
@@ -109,7 +127,9 @@ function optionsObject(): TracerOptions {
 const optionsJson = (): string => JSON.stringify(optionsObject());
 
 function writeUrl(): void {
-  const q = serializeState(state);
+  let q = serializeState(state);
+  // ?simd=0|1 (which wasm build the workers run) is not view state, but a link keeps it.
+  if (simdPref !== "auto") q += `${q ? "&" : "?"}simd=${simdPref === "simd" ? 1 : 0}`;
   history.replaceState(null, "", `${location.pathname}${q}${location.hash}`);
 }
 
@@ -358,6 +378,12 @@ async function openLesson(l: Lesson | null, pixel: [number, number] | null): Pro
 }
 
 // ---------------------------------------------------------------------------------------------- render
+/** The last full-resolution frame's time; a frame that quick needs no coarse pass first. */
+let lastFullMs = Number.POSITIVE_INFINITY;
+const COARSE_BELOW_MS = 50;
+let renderSeq = 0;
+const coarseImage = document.createElement("canvas");
+
 function startRender(): void {
   if (!info) return;
   const cam = info.camera;
@@ -365,8 +391,81 @@ function startRender(): void {
   progress.value = 0;
   renderStats.textContent = "rendering…";
   const opts = optionsJson();
+  const seq = ++renderSeq;
+  // A coarse frame first (1/4 size, the same camera, drawn scaled up at once), then the full one.
+  // data-render-state becomes "done" only when the full-resolution frame is complete.
+  const coarse = lastFullMs >= COARSE_BELOW_MS ? coarsePass(cam.width, cam.height, 4) : null;
+  const spec = info.scene_camera ?? info.camera;
+  if (coarse) {
+    imageCanvas.dataset.coarse = "rendering";
+    coarseImage.width = coarse.width;
+    coarseImage.height = coarse.height;
+    const camera = JSON.stringify({
+      eye: spec.eye,
+      target: spec.target,
+      up: spec.up,
+      fov_y_deg: spec.fov_y_deg,
+      width: coarse.width,
+      height: coarse.height,
+    });
+    renderPool.render(
+      {
+        sceneId,
+        options: opts,
+        camera,
+        tiles: balancedTiles(coarse.width, coarse.height, { workers: renderPool.size, maxSize: 32 }),
+      },
+      {
+        tile(t, rgba) {
+          coarseImage
+            .getContext("2d")
+            ?.putImageData(new ImageData(rgba as Uint8ClampedArray<ArrayBuffer>, t.w, t.h), t.x, t.y);
+          imageCtx.imageSmoothingEnabled = true;
+          imageCtx.drawImage(
+            coarseImage,
+            t.x,
+            t.y,
+            t.w,
+            t.h,
+            t.x * coarse.scaleX,
+            t.y * coarse.scaleY,
+            t.w * coarse.scaleX,
+            t.h * coarse.scaleY,
+          );
+        },
+        progress() {},
+        done(s) {
+          if (seq !== renderSeq) return;
+          imageCanvas.dataset.coarse = "done";
+          renderStats.dataset.coarseMs = String(s.ms);
+          renderFull(seq, opts);
+        },
+        error(message) {
+          if (seq !== renderSeq) return;
+          imageCanvas.dataset.renderState = "error";
+          const r = errorLines(message);
+          optionsError.textContent = `The tracer rejected the settings: ${r.errors.join("; ")}`;
+          optionsError.hidden = false;
+          renderStats.textContent = "render failed";
+        },
+      },
+    );
+  } else {
+    imageCanvas.dataset.coarse = "skipped";
+    renderFull(seq, opts);
+  }
+}
+
+function renderFull(seq: number, opts: string): void {
+  if (!info || seq !== renderSeq) return;
+  const cam = info.camera;
   renderPool.render(
-    { sceneId, options: opts, camera: null, tiles: makeTiles(cam.width, cam.height, 32) },
+    {
+      sceneId,
+      options: opts,
+      camera: null,
+      tiles: balancedTiles(cam.width, cam.height, { workers: renderPool.size }),
+    },
     {
       tile(t, rgba) {
         imageCtx.putImageData(new ImageData(rgba as Uint8ClampedArray<ArrayBuffer>, t.w, t.h), t.x, t.y);
@@ -377,10 +476,12 @@ function startRender(): void {
       },
       done(s) {
         imageCanvas.dataset.renderState = "done";
+        lastFullMs = s.ms;
         if (inspectPending) renderInspect(false);
         const sec = s.ms / 1000;
         const rps = sec > 0 ? s.rays / sec : 0;
         renderStats.textContent = `${num(s.ms, 3)} ms · ${(rps / 1e6).toFixed(2)} M rays/s · ${s.rays.toLocaleString("en")} rays · ${s.workers} worker${s.workers === 1 ? "" : "s"}`;
+        showBuild(s.build);
         renderStats.dataset.ms = String(s.ms);
         renderStats.dataset.rays = String(s.rays);
         renderStats.dataset.workers = String(s.workers);

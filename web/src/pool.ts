@@ -17,6 +17,8 @@ export interface RenderStats {
   counts: [number, number, number, number];
   tiles: number;
   workers: number;
+  /** The wasm build the workers run: "simd", "plain", "mixed" or "unknown" (not reported yet). */
+  build: string;
 }
 
 export interface RenderListener {
@@ -30,6 +32,7 @@ interface Slot {
   worker: WorkerLike;
   busy: { generation: number; tile: Tile } | null;
   loadedScene: number;
+  build?: "simd" | "plain";
 }
 
 interface Pending {
@@ -68,6 +71,12 @@ export class RenderPool {
 
   get generation(): number {
     return this.scheduler.generation;
+  }
+
+  /** The wasm build the workers reported: "simd", "plain", "mixed" or "unknown". */
+  get build(): string {
+    const builds = new Set(this.slots.map((s) => s.build ?? "unknown"));
+    return builds.size === 1 ? ([...builds][0] ?? "unknown") : "mixed";
   }
 
   /** Loads a scene into every worker. Resolves with scene_info JSON, rejects with the core's error text. */
@@ -163,6 +172,7 @@ export class RenderPool {
       counts: [...counts],
       tiles: job.tiles.length,
       workers: this.slots.length,
+      build: this.build,
     });
     this.job = null;
     this.listener = null;
@@ -173,6 +183,7 @@ export class RenderPool {
     if (!slot) return;
     switch (msg.type) {
       case "ready":
+        slot.build = msg.build;
         return;
       case "loaded":
       case "load-error": {

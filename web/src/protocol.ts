@@ -16,7 +16,8 @@ export type ToWorker =
   | { type: "info"; requestId: number; sceneId: number; camera: string | null };
 
 export type FromWorker =
-  | { type: "ready" }
+  /** `build`: which wasm build the worker runs (web/src/simd.ts). */
+  | { type: "ready"; build?: "simd" | "plain" }
   | { type: "loaded"; sceneId: number; info: string; warnings: string }
   | { type: "load-error"; sceneId: number; error: string }
   | {

@@ -1,16 +1,26 @@
 /// <reference lib="webworker" />
 // A tracer worker: owns one wasm Tracer, renders tiles and traces pixels on request.
 import type { FromWorker, ToWorker } from "./protocol";
-import init, { Tracer } from "./wasm-pkg/raytree_wasm.js";
-import wasmUrl from "./wasm-pkg/raytree_wasm_bg.wasm?url";
+import { chooseBuild, type WasmBuild } from "./simd";
+import initPlain, { Tracer as PlainTracer } from "./wasm-pkg/raytree_wasm.js";
+import plainUrl from "./wasm-pkg/raytree_wasm_bg.wasm?url";
+import initSimd, { Tracer as SimdTracer } from "./wasm-pkg-simd/raytree_wasm.js";
+import simdUrl from "./wasm-pkg-simd/raytree_wasm_bg.wasm?url";
 
 declare const self: DedicatedWorkerGlobalScope;
+
+// The SIMD build when the browser validates a v128 instruction, else the plain one; the worker's
+// name may force either ("…simd=0" / "…simd=1", see simd.ts). Both builds export the same API.
+const build: WasmBuild = chooseBuild(self.name);
+type Tracer = PlainTracer;
+const Tracer: typeof PlainTracer = build === "simd" ? (SimdTracer as typeof PlainTracer) : PlainTracer;
 
 let tracer: Tracer | null = null;
 let sceneId = -1;
 let options = "";
 let camera: string | null = null;
-const ready = init({ module_or_path: wasmUrl });
+const ready =
+  build === "simd" ? initSimd({ module_or_path: simdUrl }) : initPlain({ module_or_path: plainUrl });
 
 function send(msg: FromWorker, transfer: Transferable[] = []): void {
   self.postMessage(msg, transfer);
@@ -110,6 +120,6 @@ self.onmessage = (ev: MessageEvent<ToWorker>) => {
   chain = chain.then(() => handle(ev.data)).catch((e) => send({ type: "fatal", error: errorText(e) }));
 };
 ready.then(
-  () => send({ type: "ready" }),
+  () => send({ type: "ready", build }),
   (e) => send({ type: "fatal", error: `could not start the wasm tracer: ${errorText(e)}` }),
 );
