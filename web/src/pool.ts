@@ -165,6 +165,9 @@ export class RenderPool {
     const job = this.job;
     if (!listener || !job) return;
     const counts = this.counts;
+    // Cleared before the callback, so a listener may start the next render from done().
+    this.job = null;
+    this.listener = null;
     listener.done({
       generation: this.scheduler.generation,
       ms: this.now() - this.startedAt,
@@ -174,8 +177,6 @@ export class RenderPool {
       workers: this.slots.length,
       build: this.build,
     });
-    this.job = null;
-    this.listener = null;
   }
 
   private onMessage(index: number, msg: FromWorker): void {
