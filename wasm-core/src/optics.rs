@@ -63,21 +63,24 @@ pub fn refract(d: V3, n: V3, n_in: Real, n_out: Real) -> Refraction {
 /// In f32, `1 − cos²` cancels badly near grazing and near 1: with β = 1.0001 the f32 test was
 /// off by up to ~2000 ulps of the cosine, and for β = 1.5 by a few (hard case 6: 6013 of 66138
 /// decisions near the critical angle differed from the exact predicate). Here it is evaluated
-/// in f64 with error-free transformations: for f32 inputs β² and cos² are exact in f64, the
-/// rounding of `1 − cos²` is recovered by Fast2Sum and that of the product by its FMA residual,
-/// and `p − 1` is exact near the boundary (Sterbenz), so the sign is exact but for terms of
-/// relative size ~2^-100. In the f64 build the same expression is f64 with compensations.
+/// in f64 with error-free transformations: β² and cos² as exact double-f64 products (FMA
+/// residuals; for f32 inputs the low parts are 0), the rounding of `1 − cos²` recovered by
+/// Fast2Sum, that of the product by its FMA residual, and `p − 1` exact near the boundary
+/// (Sterbenz): the sign is exact but for terms of relative size ~2^-100 (f64 build) or exactly
+/// (f32 build, checked against integer arithmetic in hard case 6).
 #[inline]
 fn snell_excess(beta: Real, cos_in: Real) -> f64 {
     let b = beta as f64;
     let c = cos_in as f64;
     let b2 = b * b;
+    let b2_lo = b.mul_add(b, -b2);
     let c2 = c * c;
+    let c2_lo = c.mul_add(c, -c2);
     let s = 1.0 - c2;
-    let s_err = -c2 - (s - 1.0);
+    let s_lo = (-c2 - (s - 1.0)) - c2_lo;
     let p = b2 * s;
-    let p_err = b2.mul_add(s, -p);
-    (p - 1.0) + (p_err + b2 * s_err)
+    let p_lo = b2.mul_add(s, -p) + (b2 * s_lo + b2_lo * s);
+    (p - 1.0) + p_lo
 }
 
 #[cfg(test)]

@@ -749,7 +749,11 @@ fn hard_case_05_degenerate_triangles() {
                         continue;
                     };
                     let scale = pd.iter().map(|q| q.abs().max_element()).fold(0.0, f64::max);
-                    let tol = 16.0 * UNIT_ROUNDOFF as f64 * (scale + size);
+                    // A few ulps of the coordinates, plus what the f64 reference itself can resolve
+                    // on a needle (its plane normal loses ~size/w of f64's precision): nothing in
+                    // f32, dominant in the f64 build.
+                    let tol = 16.0 * UNIT_ROUNDOFF as f64 * (scale + size)
+                        + 16.0 * f64::EPSILON * (scale + size) * (size / w);
                     for _ in 0..2_000 {
                         let (a, c) = (rng.range(-0.2, 1.2), rng.range(-0.5, 1.5));
                         let target = pd[0]
@@ -860,17 +864,21 @@ fn hard_case_05_degenerate_triangles() {
 // ---------------------------------------------------------------------------------------------
 
 /// The reference TIR predicate `β²(1 − cos²) > 1`, evaluated from the `Real` values the
-/// implementation decided on (its `beta` and its clamped `cos_in`). In the f32 build it is exact:
-/// β² and cos² of f32 values are exact in f64, so is 1 − cos² for cos² ≥ 1/128 (Sterbenz; every
-/// β ≥ 1.0001 here has its critical cosine far above that), and the one rounding left, of the
-/// product, is undone by its FMA residual. In the f64 build it is the same expression in f64.
+/// implementation decided on (its `beta` and its clamped `cos_in`), in double-f64 arithmetic
+/// (TwoSum, FMA residuals). In the f32 build that is exact (β², cos² exact; checked against
+/// integer arithmetic by `tir_exact`); in the f64 build it is good to ~2^-100, which no f64 input
+/// grid resolves, but it is not independently checked there.
 fn tir_reference(beta: Real, cos_in: Real) -> bool {
-    let b2 = beta as f64 * beta as f64;
-    let c = cos_in as f64;
-    let s2 = 1.0 - c * c;
-    let p = b2 * s2;
-    let residual = b2.mul_add(s2, -p);
-    p > 1.0 || (p == 1.0 && residual > 0.0)
+    // Double-f64 arithmetic: (hi, lo) pairs from FMA residuals and TwoSum.
+    let (b, c) = (beta as f64, cos_in as f64);
+    let (b2, b2_lo) = (b * b, b.mul_add(b, -(b * b)));
+    let (c2, c2_lo) = (c * c, c.mul_add(c, -(c * c)));
+    let s = 1.0 - c2;
+    let bb = s - 1.0;
+    let s_lo = ((1.0 - (s - bb)) + (-c2 - bb)) - c2_lo;
+    let p = b2 * s;
+    let p_lo = b2.mul_add(s, -p) + b2 * s_lo + b2_lo * s;
+    (p - 1.0) + p_lo > 0.0
 }
 
 /// The same predicate in exact integer arithmetic for f32 inputs (`β = mb·2^eb`, `cos = mc·2^ec`:
@@ -1004,7 +1012,9 @@ fn hard_case_06_critical_angle_and_grazing() {
                         if (d(t).length() - 1.0).abs() > 8.0 * eps as f64 {
                             not_unit += 1;
                         }
-                        if t.dot(n) > 8.0 * eps {
+                        // A direction arriving from slightly behind (cos < 0, clamped to grazing)
+                        // may keep that tiny forward component.
+                        if t.dot(n) > 8.0 * eps + dir.dot(n).max(0.0) {
                             wrong_side += 1;
                         }
                         let (dd, nd, td) = (d(dir).normalize(), d(n).normalize(), d(t).normalize());
