@@ -69,6 +69,7 @@ pub fn refract(d: V3, n: V3, n_in: Real, n_out: Real) -> Refraction {
 /// (Sterbenz): the sign is exact but for terms of relative size ~2^-100 (f64 build) or exactly
 /// (f32 build, checked against integer arithmetic in hard case 6).
 #[inline]
+#[allow(clippy::unnecessary_cast)] // `as f64` is a no-op only in the f64 build
 fn snell_excess(beta: Real, cos_in: Real) -> f64 {
     let b = beta as f64;
     let c = cos_in as f64;
