@@ -2,12 +2,16 @@
 // its ray tree over the image, in a second (orbiting) view, and as an ARIA tree.
 import { cameraFrame, orbitCamera, orbitOf } from "./camera";
 import { type DrawnSegment, drawSceneSchematic, drawTree, farDistanceFor, KIND_COLOURS, pick } from "./draw";
+import { EpsilonLab } from "./epsilonLab";
 import { diagnosticText, parseErrorText } from "./errors";
+import type { LabHost } from "./labHost";
+import { labParams, parseLabState, withParams } from "./labState";
 import { type Lesson, loadCatalog } from "./lessons";
 import { RenderPool } from "./pool";
 import type { WorkerLike } from "./protocol";
 import { balancedTiles, coarsePass } from "./schedule";
 import { simdPreference, workerName } from "./simd";
+import { SpeedPanel } from "./speedPanel";
 import { makeTiles } from "./tiles";
 import { colour, type FlatNode, findNode, flatten, num, prunedLabel, summary, vec } from "./tree";
 import {
@@ -17,6 +21,7 @@ import {
   type OffsetMethod,
   type RayNode,
   type RayTree,
+  type RenderSettings,
   type SceneInfo,
   TERM_NAMES,
   type TermName,
@@ -66,6 +71,12 @@ const catalog = loadCatalog();
 const parsed = parseState(location.search);
 let state: UrlState = parsed.state;
 const urlProblems = parsed.problems;
+/** The labs' part of the URL (lab=epsilon|speed, preset, highlight, sweep=small; labState.ts). */
+const labState = (() => {
+  const r = parseLabState(location.search);
+  urlProblems.push(...r.problems);
+  return r.state;
+})();
 let lesson: Lesson | null = null;
 /** The scene text in use: the lesson's, or the user's edit from the scene box. */
 let sceneJson = "";
@@ -127,7 +138,7 @@ function optionsObject(): TracerOptions {
 const optionsJson = (): string => JSON.stringify(optionsObject());
 
 function writeUrl(): void {
-  let q = serializeState(state);
+  let q = withParams(serializeState(state), labParams(labState));
   // ?simd=0|1 (which wasm build the workers run) is not view state, but a link keeps it.
   if (simdPref !== "auto") q += `${q ? "&" : "?"}simd=${simdPref === "simd" ? 1 : 0}`;
   history.replaceState(null, "", `${location.pathname}${q}${location.hash}`);
@@ -204,6 +215,7 @@ function optionsChanged(): void {
   startRender();
   retrace();
   renderInspect(false);
+  labs?.optionsChanged();
 }
 
 // ---------------------------------------------------------------------------------------------- errors
@@ -345,6 +357,7 @@ async function loadScene(text: string): Promise<void> {
   if (state.pixel) selectPixel(state.pixel[0], state.pixel[1]);
   else setTree(null, "Select a pixel to see its ray tree.");
   renderInspect(false);
+  labs?.sceneLoaded();
 }
 
 /** The inspection camera orbits the midpoint between the scene camera's eye and its target. */
@@ -822,6 +835,7 @@ function buildItem(f: FlatNode, children: FlatNode[], byParent: Map<string, Flat
   li.dataset.kind = n.kind;
   li.dataset.depth = String(n.depth);
   if (n.hit) li.dataset.entering = String(n.hit.entering);
+  if (n.hit?.self_hit) li.dataset.selfHit = "true";
   if (n.pruned) li.dataset.pruned = n.pruned;
   if (n.kind === "shadow") li.dataset.blocked = String(!!n.blocked);
   li.setAttribute("aria-level", String(f.level));
@@ -850,6 +864,13 @@ function buildItem(f: FlatNode, children: FlatNode[], byParent: Map<string, Flat
   badge.className = n.pruned ? "badge pruned" : `badge kind-${n.kind}`;
   badge.textContent = n.kind;
   main.append(badge, swatch(n.color), document.createTextNode(summary(n, settings)));
+  if (n.hit?.self_hit) {
+    const tag = document.createElement("span");
+    tag.className = "badge self-hit";
+    tag.textContent = "self-intersection";
+    tag.title = "this ray re-hit the surface it left (hit.self_hit): the offset was too small";
+    main.append(tag);
+  }
   const nums = document.createElement("div");
   nums.className = "node-nums";
   nums.textContent = numsLine(n);
@@ -1143,6 +1164,88 @@ Object.assign(window, {
   },
 });
 
+// ---------------------------------------------------------------------------------------------- labs (issue 4)
+/** Sets render settings as overrides (a value equal to the scene's own is no override). */
+function applySettings(s: Partial<RenderSettings>): void {
+  const r = info?.render;
+  const same = (a: number, b: number | undefined) =>
+    b !== undefined && Math.abs(a - b) <= 1e-7 * Math.max(1, Math.abs(b));
+  if (s.max_depth !== undefined) state.max_depth = s.max_depth === r?.max_depth ? null : s.max_depth;
+  if (s.min_contribution !== undefined)
+    state.min_contribution = same(s.min_contribution, r?.min_contribution) ? null : s.min_contribution;
+  if (s.epsilon !== undefined) state.epsilon = same(s.epsilon, r?.epsilon) ? null : s.epsilon;
+  if (s.offset !== undefined) state.offset = s.offset === r?.offset ? null : s.offset;
+  syncControls();
+  optionsChanged();
+}
+const labHost: LabHost = {
+  makeWorker,
+  workerCount,
+  info: () => info,
+  sceneId: () => sceneId,
+  sceneJson: () => sceneJson,
+  options: optionsObject,
+  effective: () => {
+    const r = info?.render;
+    if (!r) return null;
+    return {
+      max_depth: state.max_depth ?? r.max_depth,
+      min_contribution: state.min_contribution ?? r.min_contribution,
+      epsilon: state.epsilon ?? r.epsilon,
+      offset: state.offset ?? r.offset,
+    };
+  },
+  apply: applySettings,
+  async openPreset(p) {
+    const l = catalog.lessons.find((x) => x.id === "epsilon") ?? lesson;
+    lesson = l;
+    customScene = false;
+    if (!p.settings) state = { ...state, lesson: l?.id ?? null, pixel: state.pixel ?? p.pixel };
+    else {
+      state = { ...emptyState(), lesson: l?.id ?? null, workers: state.workers, pixel: p.pixel };
+      if (p.settings.offset !== undefined) state.offset = p.settings.offset;
+      if (p.settings.epsilon !== undefined) state.epsilon = p.settings.epsilon;
+      if (p.settings.max_depth !== undefined) state.max_depth = p.settings.max_depth;
+      if (p.settings.min_contribution !== undefined) state.min_contribution = p.settings.min_contribution;
+      buildTermSwitches();
+    }
+    showLesson(l);
+    lessonTitle.textContent = p.title;
+    lessonSummary.textContent = p.summary;
+    sceneJson = p.sceneJson;
+    sceneText.value = p.sceneJson;
+    writeUrl();
+    await loadScene(sceneJson);
+  },
+  writeUrl,
+  imageStack,
+  imageCanvas,
+  overlay,
+};
+const epsilonLab = new EpsilonLab(labHost, labState);
+imageStack.parentElement?.append(epsilonLab.root);
+const speedPanel = new SpeedPanel(labHost, labState);
+document.querySelector("main.layout")?.append(speedPanel.root);
+const labs = {
+  sceneLoaded() {
+    epsilonLab.sceneLoaded();
+    speedPanel.sceneLoaded();
+  },
+  optionsChanged() {
+    epsilonLab.optionsChanged();
+    speedPanel.optionsChanged();
+  },
+};
+urlProblems.push(...epsilonLab.problems);
+lessonSelect.addEventListener("change", () => {
+  epsilonLab.leavePreset();
+  writeUrl();
+});
+$<HTMLButtonElement>("scene-reset").addEventListener("click", () => {
+  epsilonLab.leavePreset();
+  writeUrl();
+});
+
 // ---------------------------------------------------------------------------------------------- start
 buildTermSwitches();
 populateLessons();
@@ -1151,5 +1254,5 @@ if (state.pixel === null && sceneBox.open) sceneBox.open = false;
   const l = chooseLesson();
   const pixel = state.pixel ?? l?.pixel ?? null;
   if (state.lesson === null && l) state.lesson = l.id;
-  void openLesson(l, pixel);
+  if (!epsilonLab.openFromUrl()) void openLesson(l, pixel);
 }

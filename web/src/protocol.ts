@@ -13,7 +13,25 @@ export type ToWorker =
       tile: Tile;
     }
   | { type: "trace"; requestId: number; sceneId: number; options: string; x: number; y: number }
-  | { type: "info"; requestId: number; sceneId: number; camera: string | null };
+  | { type: "info"; requestId: number; sceneId: number; camera: string | null }
+  /** Epsilon lab: the tile's self_hit_mask, sent back as a translucent RGBA layer ("mask-tile"). */
+  | {
+      type: "mask-tile";
+      generation: number;
+      sceneId: number;
+      options: string;
+      camera: string | null;
+      tile: Tile;
+    }
+  /** Speed vs error: the whole image at `camera` (JSON), rendered `runs` times ("sweep-render"). */
+  | {
+      type: "sweep-render";
+      requestId: number;
+      sceneId: number;
+      options: string;
+      camera: string;
+      runs: number;
+    };
 
 export type FromWorker =
   /** `build`: which wasm build the worker runs (web/src/simd.ts). */
@@ -32,6 +50,17 @@ export type FromWorker =
   | { type: "trace"; requestId: number; tree: string }
   | { type: "info"; requestId: number; info: string }
   | { type: "request-error"; requestId: number; error: string }
+  /** `rgba`: w*h*4 bytes, magenta where the pixel's tree has a self-intersection; `count` such pixels. */
+  | { type: "mask-tile"; generation: number; tile: Tile; rgba: ArrayBuffer; count: number; ms: number }
+  | { type: "mask-error"; generation: number; tile: Tile; error: string }
+  /** The last run's RGBA8 pixels, its ray counts, and every run's time in ms. */
+  | {
+      type: "sweep-render";
+      requestId: number;
+      rgba: ArrayBuffer;
+      counts: [number, number, number, number];
+      times: number[];
+    }
   | { type: "fatal"; error: string };
 
 /** The part of a Worker the pool uses (so tests can substitute fakes). */

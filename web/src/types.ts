@@ -111,6 +111,8 @@ export interface Hit {
   n_in: number;
   n_out: number;
   refraction: Refraction | null;
+  /** A secondary ray re-found the surface it left (docs/ray-tree.md): a self-intersection. */
+  self_hit?: boolean;
 }
 
 export interface Terms {

@@ -1,5 +1,7 @@
 /// <reference lib="webworker" />
 // A tracer worker: owns one wasm Tracer, renders tiles and traces pixels on request.
+
+import { countMask, maskToRgba } from "./mask";
 import type { FromWorker, ToWorker } from "./protocol";
 import { chooseBuild, type WasmBuild } from "./simd";
 import initPlain, { Tracer as PlainTracer } from "./wasm-pkg/raytree_wasm.js";
@@ -106,6 +108,49 @@ async function handle(msg: ToWorker): Promise<void> {
         if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
         const t = configure(null, msg.camera);
         send({ type: "info", requestId: msg.requestId, info: t.scene_info() });
+      } catch (e) {
+        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
+      }
+      return;
+    }
+    case "mask-tile": {
+      // Epsilon lab highlight: which pixels' trees have a self-intersection (web/src/epsilonLab.ts).
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        const t = configure(msg.options, msg.camera);
+        const start = performance.now();
+        const { x, y, w, h } = msg.tile;
+        const mask = t.self_hit_mask(x, y, w, h);
+        const rgba = maskToRgba(mask).buffer;
+        const ms = performance.now() - start;
+        send(
+          { type: "mask-tile", generation: msg.generation, tile: msg.tile, rgba, count: countMask(mask), ms },
+          [rgba],
+        );
+      } catch (e) {
+        send({ type: "mask-error", generation: msg.generation, tile: msg.tile, error: errorText(e) });
+      }
+      return;
+    }
+    case "sweep-render": {
+      // Speed vs error (web/src/sweepRunner.ts): one setting, the whole (reduced) image, timed.
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        const t = configure(msg.options, msg.camera);
+        const w = t.width();
+        const h = t.height();
+        const times: number[] = [];
+        let pixels: Uint8Array | null = null;
+        let counts: [number, number, number, number] = [0, 0, 0, 0];
+        for (let run = 0; run < Math.max(1, msg.runs); run++) {
+          const start = performance.now();
+          pixels = t.render_tile(0, 0, w, h);
+          times.push(performance.now() - start);
+          const c = t.last_counts();
+          counts = [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0, c[3] ?? 0];
+        }
+        const rgba = (pixels as Uint8Array).buffer as ArrayBuffer;
+        send({ type: "sweep-render", requestId: msg.requestId, rgba, counts, times }, [rgba]);
       } catch (e) {
         send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
       }
