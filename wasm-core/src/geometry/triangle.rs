@@ -12,7 +12,19 @@ fn permute(v: V3, kx: usize, ky: usize, kz: usize) -> V3 {
     V3::new(v[kx], v[ky], v[kz])
 }
 
-/// `a*b − c*d` with the product error compensated (Kahan's algorithm via FMA).
+/// `a*b − c*d` accurate to about an ulp. In f32 the products are exact in f64 (24-bit
+/// significands make 48-bit products), so one f64 subtraction and one rounding suffice: this
+/// avoids `mul_add`, which neither baseline x86-64 nor wasm32 has in hardware (it was a libm call
+/// and 10 % of a frame).
+#[cfg(not(feature = "f64"))]
+#[inline]
+fn difference_of_products(a: Real, b: Real, c: Real, d: Real) -> Real {
+    (a as f64 * b as f64 - c as f64 * d as f64) as Real
+}
+
+/// `a*b − c*d` with the product error compensated (Kahan's algorithm via FMA); the f64 reference
+/// build has no wider type to fall back on.
+#[cfg(feature = "f64")]
 #[inline]
 fn difference_of_products(a: Real, b: Real, c: Real, d: Real) -> Real {
     let cd = c * d;

@@ -21,7 +21,7 @@ pub use parse::{load, load_without_accel, Loaded, MAX_IMAGE_SIDE};
 
 /// Scenes with fewer bounded primitives than this are traced brute force: a BVH would cost more
 /// to traverse than it saves.
-pub const BVH_MIN_PRIMS: usize = 16;
+pub const BVH_MIN_PRIMS: usize = 8;
 
 /// Parses a camera object on its own (an inspection camera), with errors under `camera`.
 pub fn parse_camera(json: &str) -> Result<CameraSpec, Vec<crate::diagnostics::Diagnostic>> {
