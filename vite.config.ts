@@ -18,6 +18,8 @@ export default defineConfig({
       input: {
         main: fileURLToPath(new URL("web/index.html", import.meta.url)),
         bench: fileURLToPath(new URL("web/bench.html", import.meta.url)),
+        // embed.html: a lecture demo for an iframe (issue 5; web/src/embed.ts).
+        embed: fileURLToPath(new URL("web/embed.html", import.meta.url)),
       },
     },
   },

@@ -195,13 +195,15 @@ test("an invalid scene shows its errors in the page", async ({ page }) => {
   const errors = page.getByTestId("scene-errors");
   await expect(errors).toBeVisible();
   await expect(errors).toContainText("radius");
-  await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "error");
+  await expect(errors).toHaveAttribute("data-state", "error");
+  // (issue 5) a bad scene never blanks the view: the last good render stays
+  await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "done");
 
   // a JSON syntax error shows where it is
   await box.fill('{ "camera": { "eye": [0, 0, 5], }');
   await page.getByTestId("scene-apply").click();
   await expect(errors).toContainText("line");
-  await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "error");
+  await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "done");
 
   // and resetting brings the lesson back
   await page.getByRole("button", { name: "Reset to the lesson's scene" }).click();

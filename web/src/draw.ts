@@ -33,6 +33,8 @@ export interface DrawOptions {
   labels: boolean;
   /** Line width multiplier (presenter mode, small canvases). */
   lineScale: number;
+  /** Nodes not yet computed at the stepper's step, drawn faint (issue 5); absent = none. */
+  pending?: ReadonlySet<string> | null;
 }
 
 interface Ctx {
@@ -229,9 +231,21 @@ export function drawTree(
     const n = f.node;
     const isHl = f.id === hl;
     const dim = hl !== null && !isHl;
+    const pend = !isHl && (o.pending?.has(f.id) ?? false);
+    const addMarker = (m: () => void) =>
+      markers.push(
+        pend
+          ? () => {
+              g.save();
+              g.globalAlpha = 0.16;
+              m();
+              g.restore();
+            }
+          : m,
+      );
     const colour = n.pruned ? PRUNED_COLOUR : KIND_COLOURS[n.kind];
     g.save();
-    g.globalAlpha = dim ? 0.55 : 1;
+    g.globalAlpha = pend ? 0.16 : dim ? 0.55 : 1;
     const width = (isHl ? 4 : 2.2) * ls;
     if (isHl) {
       g.shadowColor = colour;
@@ -251,7 +265,7 @@ export function drawTree(
         const text = prunedLabel(n, o.settings);
         // Shadow rays toward a light behind the surface are common; label them only on demand.
         if (n.pruned !== "light_behind_surface" || isHl)
-          markers.push(() => label(c, text, end, colour, d && d.x < 0 ? "right" : "left"));
+          addMarker(() => label(c, text, end, colour, d && d.x < 0 ? "right" : "left"));
       }
     } else {
       const e = rayEnd(n, o.farDistance);
@@ -275,14 +289,14 @@ export function drawTree(
         }
         const endPt = pt(c, e.end);
         if (e.why === "blocked" && endPt) {
-          markers.push(() => {
+          addMarker(() => {
             cross(c, endPt, 6 * ls, "#10131c", 4.5 * ls);
             cross(c, endPt, 6 * ls, BLOCKED_COLOUR, 2.5 * ls);
           });
         }
         if (e.why === "hit" && n.hit && endPt) {
           const entering = n.hit.entering;
-          markers.push(() => hitMarker(c, endPt, entering, colour));
+          addMarker(() => hitMarker(c, endPt, entering, colour));
         }
       }
     }
@@ -290,7 +304,7 @@ export function drawTree(
     // Offset lengths are labelled for the highlighted ray (or the first hit's rays when none is),
     // so a deep tree stays readable; the glyph is drawn for every secondary ray.
     const showEps = hl !== null ? isHl : n.depth <= 1 && f.parentId === "0";
-    if (n.kind !== "primary") drawOffset(c, n, colour, offsetsSeen, showEps);
+    if (n.kind !== "primary" && !pend) drawOffset(c, n, colour, offsetsSeen, showEps);
   }
   for (const m of markers) m();
   return c.drawn;

@@ -2,16 +2,23 @@
 // its ray tree over the image, in a second (orbiting) view, and as an ARIA tree.
 import { cameraFrame, orbitCamera, orbitOf } from "./camera";
 import { type DrawnSegment, drawSceneSchematic, drawTree, farDistanceFor, KIND_COLOURS, pick } from "./draw";
+import { SceneEditor } from "./editor";
+import { embedSnippet } from "./embedCode";
 import { EpsilonLab } from "./epsilonLab";
 import { diagnosticText, parseErrorText } from "./errors";
+import { compositeCanvas, downloadPng, exportFileName } from "./exportPng";
 import type { LabHost } from "./labHost";
 import { labParams, parseLabState, withParams } from "./labState";
 import { type Lesson, loadCatalog } from "./lessons";
+import { renderLessonHtml } from "./lessonText";
+import { LessonView, withLessonSettings } from "./lessonView";
 import { RenderPool } from "./pool";
+import { Presenter } from "./presenter";
 import type { WorkerLike } from "./protocol";
 import { balancedTiles, coarsePass } from "./schedule";
 import { simdPreference, workerName } from "./simd";
 import { SpeedPanel } from "./speedPanel";
+import { Stepper } from "./stepper";
 import { makeTiles } from "./tiles";
 import { colour, type FlatNode, findNode, flatten, num, prunedLabel, summary, vec } from "./tree";
 import {
@@ -29,6 +36,7 @@ import {
   type Vec3,
 } from "./types";
 import { emptyState, type Orbit, parseState, serializeState, type UrlState } from "./urlState";
+import { validateScene } from "./validateScene";
 
 // ---------------------------------------------------------------------------------------------- DOM
 function $<T extends HTMLElement>(id: string): T {
@@ -121,6 +129,103 @@ const makeWorker = (): WorkerLike =>
 const renderPool = new RenderPool(Array.from({ length: workerCount }, makeWorker));
 /** A separate tracer for clicks and for the inspection view, so neither waits for the main render. */
 const inspector = new RenderPool([makeWorker()]);
+
+// ---------------------------------------------------------------------------------------------- teaching (issue 5)
+/** The step-through debugger over the inspected pixel's tree (steps.ts, stepper.ts). */
+const stepper = new Stepper($<HTMLDivElement>("stepper"), {
+  treeEl,
+  onChange(step) {
+    state.step = step;
+    writeUrl();
+    drawOverlays();
+  },
+});
+/** Errors of the scene editor's text (the image keeps the last valid scene). */
+let editorErrors: string[] = [];
+const editor = new SceneEditor({
+  textarea: sceneText,
+  container: sceneBox,
+  storage: (() => {
+    try {
+      return window.localStorage;
+    } catch {
+      return null;
+    }
+  })(),
+  validate: validateScene,
+  apply(text) {
+    customScene = text !== lesson?.sceneJson;
+    sceneJson = text;
+    showLesson(lesson);
+    void loadScene(text);
+  },
+  showErrors(lines) {
+    editorErrors = lines;
+    showProblems();
+  },
+  lessonId: () => lesson?.id ?? null,
+  lessonScene: () => lesson?.sceneJson ?? "",
+});
+const presenter = new Presenter({
+  button: document.getElementById("presenter-toggle") as HTMLButtonElement | null,
+  initial: state.presenter,
+  onToggle(on) {
+    state.presenter = on;
+    writeUrl();
+    drawOverlays();
+  },
+  advance: () => stepper.act("next"),
+  back: () => stepper.act("back"),
+});
+const lessonView = new LessonView({
+  catalog,
+  listEl: $<HTMLElement>("lesson-nav"),
+  questionEl: lessonQuestion,
+  bodyEl: lessonBody,
+  prevBtn: document.getElementById("lesson-prev") as HTMLButtonElement | null,
+  nextBtn: document.getElementById("lesson-next") as HTMLButtonElement | null,
+  open(id) {
+    lessonSelect.value = id;
+    lessonSelect.dispatchEvent(new Event("change"));
+  },
+  render: renderLessonHtml,
+});
+document.addEventListener("keydown", (ev) => {
+  if (presenter.handleKey(ev) || stepper.handleKey(ev)) ev.preventDefault();
+});
+document.getElementById("export-png")?.addEventListener("click", () => {
+  drawOverlays();
+  void downloadPng(
+    compositeCanvas(imageCanvas, overlay),
+    exportFileName(state.lesson, state.pixel, state.step),
+  );
+});
+document.getElementById("copy-embed")?.addEventListener("click", async (ev) => {
+  const btn = ev.currentTarget as HTMLButtonElement;
+  const code = embedSnippet(
+    location.href,
+    state,
+    info?.camera.width ?? 480,
+    info?.camera.height ?? 360,
+    lesson?.title,
+  );
+  const box = document.getElementById("embed-box");
+  const area = document.getElementById("embed-code") as HTMLTextAreaElement | null;
+  if (box && area) {
+    box.hidden = false;
+    area.value = code;
+    area.select();
+  }
+  try {
+    await navigator.clipboard.writeText(code);
+    btn.textContent = "Embed code copied";
+  } catch {
+    btn.textContent = "Embed code below";
+  }
+  window.setTimeout(() => {
+    btn.textContent = "Copy embed code";
+  }, 1800);
+});
 
 // ---------------------------------------------------------------------------------------------- options
 function optionsObject(): TracerOptions {
@@ -235,11 +340,13 @@ function showProblems(): void {
     sceneErrors.append(h, ul);
   };
   add(customScene ? "The edited scene has errors" : "The scene has errors", loadErrors);
+  add("The edited scene has errors (the image shows the last valid scene)", editorErrors);
   add("Warnings", loadWarnings.map(diagnosticText), "warn");
   add("Lesson files", catalog.problems, "warn");
   add("Ignored in the link", urlProblems, "warn");
   sceneErrors.hidden = sceneErrors.childElementCount === 0;
-  sceneErrors.dataset.state = loadErrors.length ? "error" : sceneErrors.hidden ? "ok" : "warning";
+  sceneErrors.dataset.state =
+    loadErrors.length || editorErrors.length ? "error" : sceneErrors.hidden ? "ok" : "warning";
 }
 
 function errorLines(text: string): { errors: string[]; warnings: Diagnostic[] } {
@@ -275,18 +382,8 @@ function showLesson(l: Lesson | null): void {
   lessonTitle.textContent = customScene ? `${l?.title ?? "Scene"} (edited scene)` : (l?.title ?? "No lesson");
   lessonSummary.textContent = l?.summary ?? "";
   lessonSelect.value = l?.id ?? "";
-  lessonQuestion.replaceChildren();
-  const q = l?.meta?.question as { prompt?: unknown } | undefined;
-  if (q && typeof q.prompt === "string") {
-    const p = document.createElement("p");
-    const b = document.createElement("strong");
-    b.textContent = "Question: ";
-    p.append(b, document.createTextNode(q.prompt));
-    lessonQuestion.append(p);
-  } else {
-    lessonQuestion.textContent = l ? "This lesson has no question yet." : "";
-  }
-  lessonBody.textContent = l?.markdown ?? "This lesson has no text yet.";
+  // The lesson list, the rendered lesson text and the checkable question (lessonView.ts).
+  lessonView.show(l);
   document.title = l ? `${l.title} — Ray Tree Lab` : "Ray Tree Lab";
 }
 
@@ -335,7 +432,7 @@ async function loadScene(text: string): Promise<void> {
     renderStats.textContent = "";
     return;
   }
-  sceneText.value = text;
+  // (the scene editor owns the text in the box: a bad edit stays there while this scene renders)
   const cam = info.camera;
   imageCanvas.width = cam.width;
   imageCanvas.height = cam.height;
@@ -385,7 +482,11 @@ async function openLesson(l: Lesson | null, pixel: [number, number] | null): Pro
     showProblems();
     return;
   }
-  sceneJson = l.sceneJson;
+  // The lesson's settings (lesson.json) apply where the URL set nothing; its stored edit, if any, loads.
+  state = withLessonSettings(state, l.meta?.settings);
+  sceneJson = editor.open(l.id, l.sceneJson);
+  customScene = sceneJson !== l.sceneJson;
+  if (customScene) showLesson(l);
   writeUrl();
   await loadScene(sceneJson);
 }
@@ -674,7 +775,9 @@ function sizeOverlay(o: HTMLCanvasElement, base: HTMLCanvasElement): CanvasRende
 function drawOptions(pixelScale: number, labels: boolean) {
   return {
     pixelScale,
-    highlight,
+    // while stepping, the current step's ray is highlighted and what is not yet computed is faint
+    highlight: highlight ?? stepper.current(),
+    pending: stepper.pending(),
     settings: tree?.settings ?? info?.render ?? null,
     farDistance: info ? farDistanceFor(info) : 1000,
     labels,
@@ -900,6 +1003,7 @@ function buildItem(f: FlatNode, children: FlatNode[], byParent: Map<string, Flat
 }
 
 function setTree(t: RayTree | null, status: string): void {
+  const prevPixel = tree ? tree.pixel.join(",") : null;
   tree = t;
   flat = t ? flatten(t) : [];
   highlight = null;
@@ -929,6 +1033,17 @@ function setTree(t: RayTree | null, status: string): void {
   } else {
     selectedPixel.textContent = state.pixel ? `${state.pixel[0]},${state.pixel[1]}` : "";
   }
+  // The stepper follows the tree: the same pixel keeps its step (e.g. step= from a link), a new pixel
+  // starts again at step 0 while stepping.
+  if (t) {
+    const samePixel = prevPixel === null || prevPixel === t.pixel.join(",");
+    stepper.setTree(t, state.step === null ? null : samePixel ? state.step : 0);
+    if (state.step !== stepper.step) {
+      state.step = stepper.step;
+      writeUrl();
+    }
+  } else stepper.setTree(null, null);
+  imageStack.classList.toggle("has-tree", !!t);
   drawOverlays();
 }
 
@@ -1142,15 +1257,11 @@ lessonSelect.addEventListener("change", () => {
   void openLesson(l, l?.pixel ?? null);
 });
 $<HTMLButtonElement>("scene-apply").addEventListener("click", () => {
-  customScene = true;
-  sceneJson = sceneText.value;
-  showLesson(lesson);
-  void loadScene(sceneJson).then(() => {
-    // keep the user's (possibly broken) text in the box
-    sceneText.value = sceneJson;
-  });
+  // validated first: a bad scene shows its errors and keeps the last good render (editor.ts)
+  editor.applyNow();
 });
 $<HTMLButtonElement>("scene-reset").addEventListener("click", () => {
+  editor.reset();
   void openLesson(lesson, state.pixel);
 });
 
@@ -1160,6 +1271,17 @@ Object.assign(window, {
     sceneInfo: () => info,
     tree: () => tree,
     state: () => ({ ...state }),
+    stepper: () => ({
+      step: stepper.step,
+      current: stepper.current(),
+      steps: stepper.steps.map((s) => ({
+        kind: s.kind,
+        nodeId: s.nodeId,
+        line: s.line,
+        frames: s.frames.length,
+      })),
+    }),
+    renderMarkdown: renderLessonHtml,
     workers: workerCount,
   },
 });

@@ -33,6 +33,8 @@ describe("URL state", () => {
         off: ["emission", "ambient", "diffuse", "specular", "shadows", "reflection", "transmission"],
         orbit: { yaw: -35.5, pitch: 12.25, distance: 8.75 },
         workers: 1,
+        step: 42,
+        presenter: true,
       },
       { ...emptyState(), max_depth: 17, epsilon: 1e-12, off: ["transmission"] },
     ];

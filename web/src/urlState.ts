@@ -20,6 +20,10 @@ export interface UrlState {
   orbit: Orbit | null;
   /** Worker count override (for measurements); null = one per core. */
   workers: number | null;
+  /** The stepper's step (0-based); null = not stepping. */
+  step: number | null;
+  /** Presenter mode (projector): larger type, thicker rays, dimmed render. */
+  presenter: boolean;
 }
 
 export function emptyState(): UrlState {
@@ -33,6 +37,8 @@ export function emptyState(): UrlState {
     off: [],
     orbit: null,
     workers: null,
+    step: null,
+    presenter: false,
   };
 }
 
@@ -101,6 +107,19 @@ export function parseState(search: string): { state: UrlState; problems: string[
     if (v !== null && Number.isInteger(v) && v >= 1 && v <= 16) state.workers = v;
     else bad("workers", workers, "expected a whole number from 1 to 16");
   }
+  const step = q.get("step");
+  if (step !== null) {
+    const v = num(step);
+    if (v !== null && Number.isInteger(v) && v >= 0) state.step = v;
+    else bad("step", step, "expected a whole number ≥ 0");
+  }
+  const presenter = q.get("presenter");
+  if (presenter !== null) {
+    if (presenter === "1" || presenter === "on" || presenter === "true" || presenter === "")
+      state.presenter = true;
+    else if (!(presenter === "0" || presenter === "off" || presenter === "false"))
+      bad("presenter", presenter, "expected 1 or 0");
+  }
   return { state, problems };
 }
 
@@ -124,6 +143,8 @@ export function serializeState(state: UrlState): string {
   if (state.orbit !== null)
     q.set("orbit", [state.orbit.yaw, state.orbit.pitch, state.orbit.distance].map(round).join(","));
   if (state.workers !== null) q.set("workers", fmt(state.workers));
+  if (state.step !== null) q.set("step", fmt(state.step));
+  if (state.presenter) q.set("presenter", "1");
   const s = q.toString().replace(/%2C/g, ",");
   return s ? `?${s}` : "";
 }

@@ -1,0 +1,461 @@
+// Issue 5: lessons (text, tree promises, questions), the stepper, the scene editor, embed mode in an
+// iframe of another origin, presenter mode and PNG export. Every test uses the console-error fixture.
+import { readFileSync } from "node:fs";
+import { createServer, type Server } from "node:http";
+import { join } from "node:path";
+import type { Page } from "@playwright/test";
+import { PNG } from "pngjs";
+import { expect, test, treeNodes, waitRendered, waitTree } from "./fixtures";
+import { repo } from "./helpers";
+
+interface LessonJson {
+  title: string;
+  pixel: [number, number];
+  question: {
+    kind: "choice" | "number";
+    answer: number;
+    choices?: string[];
+    tolerance?: number;
+  };
+  expect: { kinds: string[]; pruned: string[]; entering: boolean[]; hit_object: number };
+}
+
+const index = JSON.parse(readFileSync(join(repo, "lessons", "index.json"), "utf8")) as {
+  default: string;
+  order: string[];
+};
+const lessonJson = (id: string): LessonJson =>
+  JSON.parse(readFileSync(join(repo, "lessons", id, "lesson.json"), "utf8")) as LessonJson;
+
+type Lab = {
+  rayTreeLab: {
+    tree(): { hit: { object: number } | null } | null;
+    stepper(): {
+      step: number | null;
+      current: string | null;
+      steps: { kind: string; nodeId: string; line: number; frames: number }[];
+    };
+    renderMarkdown(md: string): string;
+  };
+};
+
+async function stepperState(page: Page) {
+  return page.evaluate(() => {
+    const st = document.querySelector<HTMLElement>("[data-testid=stepper]");
+    const cls = [...document.querySelectorAll<HTMLElement>("#ray-tree [data-node-id]")].map(
+      (li) =>
+        `${li.dataset.nodeId}:${li.classList.contains("step-current") ? "C" : ""}${li.classList.contains("step-pending") ? "P" : ""}`,
+    );
+    return {
+      step: st?.dataset.step,
+      node: st?.dataset.nodeId,
+      kind: st?.dataset.kind,
+      line: st?.dataset.line,
+      title: document.querySelector("[data-testid=step-title]")?.textContent,
+      tex: document.querySelector<HTMLElement>("[data-testid=step-formula]")?.dataset.tex,
+      stack: [...document.querySelectorAll("[data-testid=stack-frame]")].map((e) => e.textContent),
+      exec: document.querySelector("[data-testid=pseudo-code] .exec")?.getAttribute("data-line"),
+      tree: cls.join(" "),
+      url: new URL(location.href).searchParams.get("step"),
+    };
+  });
+}
+
+// ---------------------------------------------------------------------------------------------- lessons
+test.describe("each lesson", () => {
+  for (const id of index.order) {
+    test(`lesson ${id}: loads, renders, shows its promised tree, its question is answerable`, async ({
+      page,
+    }) => {
+      const l = lessonJson(id);
+      await page.goto(`./?lesson=${id}`);
+      await waitRendered(page);
+      await expect(page.getByTestId("lesson-title")).toHaveText(l.title);
+      await expect(page.getByTestId("scene-errors")).not.toHaveAttribute("data-state", "error");
+      // the lesson text: Markdown rendered, formulas typeset, nothing raw
+      const body = page.getByTestId("lesson-body");
+      await expect(body.locator("h1, h2").first()).toBeVisible();
+      const md = readFileSync(join(repo, "lessons", id, "lesson.md"), "utf8");
+      if (md.includes("$")) await expect(body.locator(".katex").first()).toBeAttached();
+      expect(await body.locator("script").count()).toBe(0);
+
+      await waitTree(page, l.pixel);
+      const nodes = await treeNodes(page);
+      const kinds = new Set(nodes.map((n) => n.kind));
+      for (const k of l.expect.kinds) expect(kinds, `kind ${k}`).toContain(k);
+      const pruned = new Set(nodes.map((n) => n.pruned).filter((p) => p !== null));
+      for (const p of l.expect.pruned) expect(pruned, `pruned ${p}`).toContain(p);
+      const entering = new Set(nodes.map((n) => n.entering).filter((e) => e !== null));
+      for (const e of l.expect.entering) expect(entering, `entering ${e}`).toContain(String(e));
+      const hit = await page.evaluate(() => (window as unknown as Lab).rayTreeLab.tree()?.hit?.object);
+      expect(hit).toBe(l.expect.hit_object);
+
+      // the question: a wrong answer first, then the right one
+      const q = page.getByTestId("question");
+      const feedback = page.getByTestId("question-feedback");
+      if (l.question.kind === "choice") {
+        const wrong = l.question.answer === 0 ? 1 : 0;
+        await q.locator(`[data-testid=question-choice][value="${wrong}"]`).check();
+        await page.getByTestId("question-check").click();
+        await expect(feedback).toHaveAttribute("data-correct", "false");
+        await q.locator(`[data-testid=question-choice][value="${l.question.answer}"]`).check();
+      } else {
+        const input = page.getByTestId("question-number");
+        await input.fill(String(l.question.answer + 2 * (l.question.tolerance ?? 0) + 1));
+        await page.getByTestId("question-check").click();
+        await expect(feedback).toHaveAttribute("data-correct", "false");
+        await input.fill(String(l.question.answer));
+      }
+      await page.getByTestId("question-check").click();
+      await expect(feedback).toHaveAttribute("data-correct", "true");
+      await expect(page.getByTestId("question-explanation")).toBeVisible();
+    });
+  }
+});
+
+test("lesson list and next/previous navigation; the default lesson opens first", async ({ page }) => {
+  await page.goto("./");
+  await waitRendered(page);
+  await expect(page.getByTestId("lesson-select")).toHaveValue(index.default);
+  await expect(page.getByTestId("lesson-prev")).toBeDisabled();
+  await page.getByTestId("lesson-next").click();
+  await expect(page).toHaveURL(new RegExp(`lesson=${index.order[1]}`));
+  await expect(page.getByTestId("lesson-title")).toHaveText(lessonJson(index.order[1] ?? "").title);
+  await page.getByTestId("lesson-prev").click();
+  await expect(page).toHaveURL(new RegExp(`lesson=${index.default}`));
+  await page.getByText("All lessons").click();
+  const last = index.order.at(-1) ?? "";
+  await page.getByTestId("lesson-list").locator(`a[data-lesson-id="${last}"]`).click();
+  await expect(page).toHaveURL(new RegExp(`lesson=${last}`));
+  await expect(page.getByTestId("lesson-next")).toBeDisabled();
+  await waitRendered(page);
+});
+
+test("a lesson's settings apply when it opens; the URL wins", async ({ page }) => {
+  await page.goto("./?lesson=reflection");
+  await waitTree(page, lessonJson("reflection").pixel, '"max_depth":3');
+  await expect(page.getByTestId("max-depth")).toHaveValue("3");
+  await page.goto("./?lesson=reflection&max_depth=1");
+  await waitTree(page, lessonJson("reflection").pixel, '"max_depth":1');
+  await expect(page.getByTestId("max-depth")).toHaveValue("1");
+  await waitRendered(page);
+});
+
+test("lesson Markdown is sanitized; math survives", async ({ page }) => {
+  await page.goto("./?lesson=ray-casting");
+  await waitRendered(page);
+  const html = await page.evaluate(() =>
+    (window as unknown as Lab).rayTreeLab.renderMarkdown(
+      '# T\n\n<img src=x onerror="window.pwned=1"> <script>window.pwned=2</script> [a](javascript:alert(1)) <iframe src="https://example.com"></iframe>\n\n$x_1^2$ and $$\\frac{a}{b}$$',
+    ),
+  );
+  expect(html).not.toMatch(/onerror|<script|javascript:|<iframe/i);
+  expect(html).toContain("katex");
+  expect(html).toContain("<h1>T</h1>");
+  expect(html).toContain('<annotation encoding="application/x-tex">x_1^2</annotation>');
+});
+
+// ---------------------------------------------------------------------------------------------- stepper
+test("stepper: the step order is the tree's depth-first order; back restores; over/out; jump; step= link", async ({
+  page,
+}) => {
+  const l = lessonJson("transmission");
+  await page.goto("./?lesson=transmission&max_depth=2");
+  await waitRendered(page);
+  await waitTree(page, l.pixel, '"max_depth":2');
+  const ids = (await treeNodes(page)).map((n) => n.id);
+  const script = await page.evaluate(() => (window as unknown as Lab).rayTreeLab.stepper().steps);
+  expect(script.length).toBeGreaterThan(ids.length);
+
+  // walk every step with the keyboard (N), recording the state
+  await page.locator("body").click({ position: { x: 5, y: 5 } });
+  const seen: string[] = [];
+  const states: Awaited<ReturnType<typeof stepperState>>[] = [];
+  for (let k = 0; k < script.length; k++) {
+    await page.keyboard.press("n");
+    await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", String(k));
+    const s = await stepperState(page);
+    states.push(s);
+    expect(s.url).toBe(String(k));
+    expect(s.exec).toBe(s.line);
+    expect(s.tree).toContain(`${s.node}:C`);
+    if (s.node && !seen.includes(s.node)) seen.push(s.node);
+  }
+  expect(seen).toEqual(ids);
+  expect(states.at(-1)?.kind).toBe("return");
+  await expect(page.getByTestId("step-next")).toBeDisabled();
+
+  // stepping back returns exactly the earlier state, all the way
+  for (let k = script.length - 2; k >= 0; k -= 7) {
+    await page.evaluate((to) => {
+      const b = document.querySelector<HTMLButtonElement>("[data-testid=step-restart]");
+      b?.click();
+      for (let i = 0; i < to + 1; i++)
+        document.querySelector<HTMLButtonElement>("[data-testid=step-next]")?.click();
+    }, k);
+    await page.getByTestId("step-back").click();
+    expect(await stepperState(page)).toEqual(states[k]);
+  }
+
+  // Snell's law at the primary hit: both angles in the formula
+  const snell = script.findIndex((s) => s.kind === "snell");
+  await page.evaluate(() => document.querySelector<HTMLButtonElement>("[data-testid=step-restart]")?.click());
+  for (let i = 0; i < snell; i++) await page.keyboard.press("n");
+  const atSnell = await stepperState(page);
+  expect(atSnell.kind).toBe("snell");
+  expect(atSnell.tex).toMatch(/\\sin 38\.4\d*\^\\circ/);
+  expect(atSnell.tex).toMatch(/\\sin 24\.4\d*\^\\circ/);
+  await expect(page.getByTestId("step-formula").locator(".katex").first()).toBeVisible();
+
+  // step over a recursive call lands on its accumulation, in the same frame
+  const call = script.findIndex((s, i) => i > 0 && s.kind === "call");
+  await page.getByTestId("step-restart").click();
+  for (let i = 0; i < call; i++) await page.keyboard.press("n");
+  await page.keyboard.press("o");
+  const over = await stepperState(page);
+  expect(over.kind).toBe("accumulate");
+  expect(over.node).toBe(script[call]?.nodeId);
+  expect(over.stack.length).toBe(script[call]?.frames);
+
+  // step out from inside a call returns to the caller's accumulation
+  const inside = script.findIndex((s) => s.frames === 2);
+  await page.getByTestId("step-restart").click();
+  for (let i = 0; i < inside; i++) await page.keyboard.press("n");
+  await page.getByTestId("step-out").click();
+  const out = await stepperState(page);
+  expect(out.kind).toBe("accumulate");
+  expect(out.stack.length).toBe(1);
+
+  // clicking a node jumps to its first step
+  const target = ids[Math.floor(ids.length / 2)] ?? "0";
+  const row = page.locator(`[data-testid=ray-node][data-node-id="${target}"] > .node-row`);
+  await row.scrollIntoViewIfNeeded();
+  await row.click();
+  expect((await stepperState(page)).node).toBe(target);
+  const firstOfTarget = script.findIndex((s) => s.nodeId === target);
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", String(firstOfTarget));
+
+  // run to end (E), then a link with step= reopens the same state
+  await page.keyboard.press("e");
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", String(script.length - 1));
+  await page.keyboard.press("b");
+  await page.keyboard.press("b");
+  const here = await stepperState(page);
+  const url = page.url();
+  expect(url).toContain(`step=${script.length - 3}`);
+  await page.goto(url);
+  await waitTree(page, l.pixel, '"max_depth":2');
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", String(script.length - 3));
+  expect(await stepperState(page)).toEqual(here);
+  // Escape stops stepping: the whole tree shows again
+  await page.locator("body").click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press("Escape");
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "");
+  expect(page.url()).not.toContain("step=");
+  await waitRendered(page);
+});
+
+// ---------------------------------------------------------------------------------------------- editor
+test("editor: a bad edit shows its line and keeps the last good render; reload keeps the edit; reset restores", async ({
+  page,
+}) => {
+  await page.goto("./?lesson=ray-casting");
+  await waitRendered(page);
+  const canvas = page.getByTestId("image");
+  const snapshot = () => canvas.evaluate((c: HTMLCanvasElement) => c.toDataURL("image/png"));
+  const original = await snapshot();
+  await page.getByText("Scene JSON").click();
+  const box = page.getByTestId("scene-text");
+  const lessonText = await box.inputValue();
+  const lines = lessonText.split("\n");
+  const bgLine = lines.findIndex((s) => s.includes('"background"'));
+  expect(bgLine).toBeGreaterThanOrEqual(0);
+
+  // a syntax error: remove the comma at the end of the background line
+  const broken = lines.map((s, i) => (i === bgLine ? s.replace(/,\s*$/, "") : s)).join("\n");
+  await box.fill(broken);
+  const errors = page.getByTestId("scene-errors");
+  await expect(errors).toHaveAttribute("data-state", "error");
+  await expect(errors).toContainText(/line \d+/);
+  await expect(page.getByTestId("error-line").first()).toBeVisible();
+  const errLine = Number(await page.getByTestId("error-line").first().getAttribute("data-line"));
+  expect(Math.abs(errLine - (bgLine + 1))).toBeLessThanOrEqual(1);
+  await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "invalid");
+  await expect(canvas).toHaveAttribute("data-render-state", "done");
+  expect(await snapshot()).toBe(original);
+
+  // reload: the bad text is still in the editor, the last good image still shows
+  await page.reload();
+  await waitRendered(page);
+  await page.getByText("Scene JSON").click();
+  await expect(box).toHaveValue(broken);
+  await expect(errors).toHaveAttribute("data-state", "error");
+  expect(await snapshot()).toBe(original);
+
+  // a valid edit (another background colour) renders after a pause and survives a reload
+  const scene = JSON.parse(lessonText) as { background: number[] };
+  scene.background = [0.9, 0.2, 0.1];
+  const edited = JSON.stringify(scene, null, 2);
+  await box.fill(edited);
+  await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
+  await expect(errors).not.toHaveAttribute("data-state", "error");
+  await expect(page.getByTestId("lesson-title")).toContainText("edited scene");
+  await waitRendered(page);
+  await expect.poll(snapshot).not.toBe(original);
+  await page.reload();
+  await waitRendered(page);
+  await page.getByText("Scene JSON").click();
+  await expect(box).toHaveValue(edited);
+  expect(await snapshot()).not.toBe(original);
+
+  // an OBJ mesh import (a square, fan-triangulated, negative indices) adds a mesh object
+  const fileInput = page.getByTestId("obj-file");
+  await fileInput.setInputFiles({
+    name: "quad.obj",
+    mimeType: "text/plain",
+    buffer: Buffer.from(
+      "v -0.5 -0.5 1.5\nv 0.5 -0.5 1.5\nv 0.5 0.5 1.5\nv -0.5 0.5 1.5\nvt 0 0\nf -4/1 -3/1 -2/1 -1/1\n",
+    ),
+  });
+  await expect(box).toHaveValue(/"type": "mesh"/);
+  await expect(box).toHaveValue(/"triangles": \[\s*\[0, 1, 2\],\s*\[0, 2, 3\]\s*\]/);
+  await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
+  await waitRendered(page);
+  // a malformed OBJ is reported with its line, the scene is unchanged
+  const before = await box.inputValue();
+  await fileInput.setInputFiles({
+    name: "bad.obj",
+    mimeType: "text/plain",
+    buffer: Buffer.from("v 0 0 0\nf 1 2 3\n"),
+  });
+  await expect(page.getByTestId("editor-errors")).toContainText("OBJ line 2");
+  await expect(box).toHaveValue(before);
+
+  // reset: the lesson's scene again, and the edit is forgotten
+  await page.getByRole("button", { name: "Reset to the lesson's scene" }).click();
+  await expect(box).toHaveValue(lessonText);
+  await waitRendered(page);
+  await expect.poll(snapshot).toBe(original);
+  await expect(errors).not.toHaveAttribute("data-state", "error");
+  await page.reload();
+  await waitRendered(page);
+  await expect(box).toHaveValue(lessonText);
+});
+
+// ---------------------------------------------------------------------------------------------- embed
+function serveOuter(html: string): Promise<{ server: Server; url: string }> {
+  return new Promise((resolve) => {
+    const server = createServer((_req, res) => {
+      res.writeHead(200, { "content-type": "text/html; charset=utf-8" });
+      res.end(html);
+    });
+    // "localhost" on another port: another origin than the app's 127.0.0.1
+    server.listen(0, "127.0.0.1", () => {
+      const a = server.address();
+      const port = typeof a === "object" && a ? a.port : 0;
+      resolve({ server, url: `http://localhost:${port}/slides.html` });
+    });
+  });
+}
+
+test("embed mode works in an iframe of another origin, from the copied embed code", async ({
+  page,
+  baseURL,
+}) => {
+  const l = lessonJson("transmission");
+  await page.goto(`./?lesson=transmission&pixel=${l.pixel.join(",")}`);
+  await waitTree(page, l.pixel);
+  await page.locator("body").click({ position: { x: 5, y: 5 } });
+  for (let i = 0; i < 4; i++) await page.keyboard.press("n");
+  await page.getByTestId("copy-embed").click();
+  const code = await page.getByTestId("embed-code").inputValue();
+  expect(code).toMatch(/^<iframe src="[^"]*embed\.html\?lesson=transmission&amp;pixel=240,175&amp;step=3"/);
+  await waitRendered(page);
+
+  const { server, url } = await serveOuter(
+    `<!doctype html><html><body style="margin:0;background:#222"><h1 style="color:#fff">A slide</h1>${code}</body></html>`,
+  );
+  try {
+    await page.goto(url);
+    const appOrigin = new URL(baseURL ?? "").origin;
+    expect(new URL(url).origin).not.toBe(appOrigin);
+    const frame = page.frameLocator("iframe");
+    await expect(frame.getByTestId("image")).toHaveAttribute("data-render-state", "done", {
+      timeout: 60_000,
+    });
+    await expect(frame.locator("#image-stack")).toHaveAttribute("data-tree-state", "ready");
+    const stepper = frame.getByTestId("stepper");
+    await expect(stepper).toHaveAttribute("data-step", "3");
+    await frame.getByTestId("step-next").click();
+    await expect(stepper).toHaveAttribute("data-step", "4");
+    await frame.getByTestId("step-back").click();
+    await expect(stepper).toHaveAttribute("data-step", "3");
+    // only the image, overlay and the minimal stepper; sized to the iframe
+    const f = page.frames().find((x) => x.url().includes("embed.html"));
+    if (!f) throw new Error("no embed frame");
+    expect(new URL(f.url()).origin).toBe(appOrigin);
+    const facts = await f.evaluate(() => ({
+      isolated: self.crossOriginIsolated,
+      w: document.documentElement.clientWidth,
+      h: document.documentElement.clientHeight,
+      canvas: document.getElementById("image")?.getBoundingClientRect().toJSON() as DOMRect,
+      panels: document.querySelectorAll(".panel, #ray-tree, .controls").length,
+    }));
+    expect(facts.isolated).toBe(false);
+    expect(facts.panels).toBe(0);
+    expect(facts.canvas.width).toBeLessThanOrEqual(facts.w + 0.5);
+    expect(facts.canvas.bottom).toBeLessThanOrEqual(facts.h + 0.5);
+    expect(facts.canvas.width).toBeGreaterThan(facts.w * 0.6);
+    await page.screenshot({ path: "test-results/embed-cross-origin.png" });
+  } finally {
+    server.close();
+  }
+});
+
+// ---------------------------------------------------------------------------------------------- presenter, export
+test("presenter mode: toggle and presenter=1, one key advances the stepper", async ({ page }) => {
+  const l = lessonJson("reflection");
+  await page.goto("./?lesson=reflection&presenter=1");
+  await waitTree(page, l.pixel);
+  await expect(page.locator("body")).toHaveClass(/presenter/);
+  await expect(page.getByTestId("presenter-toggle")).toHaveAttribute("aria-pressed", "true");
+  await page.locator("body").click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press("PageDown");
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "0");
+  await page.keyboard.press("Space");
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "1");
+  await page.keyboard.press("PageUp");
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "0");
+  // the render is dimmed while a tree is shown (CSS only: the canvas pixels are untouched)
+  expect(await page.locator("#image").evaluate((c) => getComputedStyle(c).filter)).toContain("brightness");
+  await waitRendered(page);
+  await page.screenshot({ path: "test-results/presenter.png" });
+  await page.getByTestId("presenter-toggle").click();
+  await expect(page.locator("body")).not.toHaveClass(/presenter/);
+  expect(page.url()).not.toContain("presenter=");
+});
+
+test("export PNG: the image with its overlay", async ({ page }) => {
+  const l = lessonJson("transmission");
+  await page.goto("./?lesson=transmission");
+  await waitRendered(page);
+  await waitTree(page, l.pixel);
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.getByTestId("export-png").click(),
+  ]);
+  expect(download.suggestedFilename()).toBe(`raytree_transmission_px${l.pixel[0]}-${l.pixel[1]}.png`);
+  const path = await download.path();
+  const png = PNG.sync.read(readFileSync(path));
+  const overlaySize = await page.locator("#overlay").evaluate((c: HTMLCanvasElement) => [c.width, c.height]);
+  expect(png.width).toBe(overlaySize[0]);
+  // the overlay's colours are in it: the transmitted rays' magenta (#e879f9)
+  let magenta = 0;
+  for (let i = 0; i < png.width * png.height; i++) {
+    const r = png.data[i * 4] ?? 0;
+    const g = png.data[i * 4 + 1] ?? 0;
+    const b = png.data[i * 4 + 2] ?? 0;
+    if (Math.abs(r - 0xe8) < 12 && Math.abs(g - 0x79) < 12 && Math.abs(b - 0xf9) < 12) magenta++;
+  }
+  expect(magenta).toBeGreaterThan(20);
+});
