@@ -17,6 +17,8 @@ export interface BenchRequest {
   simd?: "auto" | WasmBuild;
   /** Also return the last frame as a PNG data URL. */
   image?: boolean;
+  /** Tiles each worker holds at once (as the app: 2). */
+  inFlight?: number;
 }
 
 export interface BenchRun {
@@ -86,6 +88,8 @@ export async function run(req: BenchRequest = {}): Promise<BenchResult> {
           name,
         }) as unknown as WorkerLike,
     ),
+    () => performance.now(),
+    { inFlight: req.inFlight ?? 2 },
   );
   try {
     const t0 = performance.now();

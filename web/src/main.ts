@@ -126,7 +126,10 @@ const makeWorker = (): WorkerLike =>
     type: "module",
     name: workerName("raytree", simdPref),
   }) as unknown as WorkerLike;
-const renderPool = new RenderPool(Array.from({ length: workerCount }, makeWorker));
+// Two tiles in flight per worker: each worker has its next tile queued when it finishes one.
+const renderPool = new RenderPool(Array.from({ length: workerCount }, makeWorker), () => performance.now(), {
+  inFlight: 2,
+});
 /** A separate tracer for clicks and for the inspection view, so neither waits for the main render. */
 const inspector = new RenderPool([makeWorker()]);
 

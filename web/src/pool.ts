@@ -30,7 +30,8 @@ export interface RenderListener {
 
 interface Slot {
   worker: WorkerLike;
-  busy: { generation: number; tile: Tile } | null;
+  /** Tiles posted to this worker and not back yet, oldest first (the worker renders in order). */
+  inFlight: { generation: number; tile: Tile }[];
   loadedScene: number;
   build?: "simd" | "plain";
 }
@@ -54,11 +55,23 @@ export class RenderPool {
   >();
   private nextRequest = 1;
   private readonly now: () => number;
+  private readonly depth: number;
 
-  constructor(workers: WorkerLike[], now: () => number = () => performance.now()) {
+  /**
+   * `inFlight`: tiles each worker may hold at once (default 1). With 2, a worker already has its
+   * next tile when it finishes one, so it never idles while its result travels to the page and the
+   * page answers (which matters when the page's thread is slow to run, e.g. on a busy 2-core
+   * machine); a cancelled render then wastes up to that many tiles per worker.
+   */
+  constructor(
+    workers: WorkerLike[],
+    now: () => number = () => performance.now(),
+    opts: { inFlight?: number } = {},
+  ) {
     if (workers.length === 0) throw new Error("RenderPool needs at least one worker");
     this.now = now;
-    this.slots = workers.map((worker) => ({ worker, busy: null, loadedScene: -1 }));
+    this.depth = Math.max(1, Math.floor(opts.inFlight ?? 1));
+    this.slots = workers.map((worker) => ({ worker, inFlight: [], loadedScene: -1 }));
     this.slots.forEach((slot, i) => {
       slot.worker.onmessage = (ev) => this.onMessage(i, ev.data);
       slot.worker.onerror = (ev) => this.onWorkerError(i, ev.message || "worker failed to start");
@@ -144,11 +157,16 @@ export class RenderPool {
   private dispatch(): void {
     const job = this.job;
     if (!job) return;
+    // Fill every worker to one tile first, then to two, … (so the first tiles spread over all).
+    for (let level = 1; level <= this.depth; level++) this.fill(job, level);
+  }
+
+  private fill(job: RenderJob, level: number): void {
     for (const slot of this.slots) {
-      if (slot.busy) continue;
+      if (slot.inFlight.length >= level) continue;
       const a = this.scheduler.next();
-      if (!a) break;
-      slot.busy = a;
+      if (!a) return;
+      slot.inFlight.push(a);
       this.post(slot, {
         type: "tile",
         generation: a.generation,
@@ -206,9 +224,11 @@ export class RenderPool {
       }
       case "tile":
       case "tile-error": {
-        const busy = slot.busy;
-        slot.busy = null;
-        if (busy && busy.generation === msg.generation && busy.tile.index === msg.tile.index) {
+        const at = slot.inFlight.findIndex(
+          (a) => a.generation === msg.generation && a.tile.index === msg.tile.index,
+        );
+        const busy = at >= 0 ? slot.inFlight.splice(at, 1)[0] : undefined;
+        if (busy) {
           if (msg.type === "tile-error") {
             const listener = this.listener;
             this.cancel();

@@ -1,4 +1,6 @@
 import { describe, expect, it } from "vitest";
+import { RenderPool, type RenderStats } from "./pool";
+import type { FromWorker, ToWorker, WorkerLike } from "./protocol";
 import { balancedTiles, coarsePass, simulateMakespan, splitTile } from "./schedule";
 import { chooseBuild, simdPreference, workerName } from "./simd";
 import { makeTiles, type Tile } from "./tiles";
@@ -120,5 +122,77 @@ describe("wasm build choice", () => {
     expect(chooseBuild(workerName("raytree", "simd"), () => false)).toBe("simd");
     expect(chooseBuild("raytree", () => true)).toBe("simd");
     expect(chooseBuild("raytree", () => false)).toBe("plain");
+  });
+});
+
+describe("RenderPool with two tiles in flight per worker", () => {
+  class Fake implements WorkerLike {
+    posted: ToWorker[] = [];
+    onmessage: ((ev: MessageEvent<FromWorker>) => void) | null = null;
+    onerror: ((ev: ErrorEvent) => void) | null = null;
+    postMessage(m: ToWorker): void {
+      this.posted.push(m);
+    }
+    terminate(): void {}
+    /** Finishes the oldest posted tile (a worker renders in order). */
+    finish(): void {
+      const m = this.posted.shift();
+      if (m?.type !== "tile") throw new Error("no tile");
+      const rgba = new ArrayBuffer(m.tile.w * m.tile.h * 4);
+      const msg: FromWorker = {
+        type: "tile",
+        generation: m.generation,
+        tile: m.tile,
+        rgba,
+        counts: [1, 0, 0, 0],
+        ms: 1,
+      };
+      this.onmessage?.({ data: msg } as MessageEvent<FromWorker>);
+    }
+  }
+
+  it("keeps a second tile queued in every worker, spreads the first tiles, and finishes", () => {
+    const w = [new Fake(), new Fake()];
+    const pool = new RenderPool(w, () => 0, { inFlight: 2 });
+    const done: RenderStats[] = [];
+    const painted: number[] = [];
+    const tiles = makeTiles(64, 16, 16); // 4 tiles
+    pool.render(
+      { sceneId: 1, options: "{}", camera: null, tiles },
+      { tile: (t) => painted.push(t.index), progress() {}, done: (s) => done.push(s), error() {} },
+    );
+    const idx = (f: Fake) => f.posted.map((m) => (m.type === "tile" ? m.tile.index : -1));
+    expect([idx(w[0] as Fake), idx(w[1] as Fake)]).toEqual([
+      [tiles[0]?.index, tiles[2]?.index],
+      [tiles[1]?.index, tiles[3]?.index],
+    ]);
+    w[1]?.finish();
+    w[1]?.finish();
+    w[0]?.finish();
+    expect(done.length).toBe(0);
+    w[0]?.finish();
+    expect(done.length).toBe(1);
+    expect(done[0]).toMatchObject({ rays: 4, tiles: 4 });
+    expect(painted.sort()).toEqual([0, 1, 2, 3]);
+  });
+
+  it("drops both queued tiles of a cancelled render and then serves the new one", () => {
+    const f = new Fake();
+    const pool = new RenderPool([f], () => 0, { inFlight: 2 });
+    const painted: string[] = [];
+    const l = (tag: string) => ({
+      tile: (t: Tile) => painted.push(`${tag}${t.index}`),
+      progress() {},
+      done() {},
+      error() {},
+    });
+    pool.render({ sceneId: 1, options: "{}", camera: null, tiles: makeTiles(48, 16, 16) }, l("a"));
+    pool.render({ sceneId: 1, options: "{}", camera: null, tiles: makeTiles(16, 16, 16) }, l("b"));
+    expect(f.posted.length).toBe(2); // the worker still holds the two old tiles
+    f.finish();
+    expect(f.posted.length).toBe(2); // one old left, the new one queued behind it
+    f.finish();
+    f.finish();
+    expect(painted).toEqual(["b0"]);
   });
 });
