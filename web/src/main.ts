@@ -1350,7 +1350,7 @@ const labHost: LabHost = {
 const epsilonLab = new EpsilonLab(labHost, labState);
 imageStack.parentElement?.append(epsilonLab.root);
 const speedPanel = new SpeedPanel(labHost, labState);
-document.querySelector("main.layout")?.append(speedPanel.root);
+document.querySelector("main.layout")?.after(speedPanel.root);
 const labs = {
   sceneLoaded() {
     epsilonLab.sceneLoaded();

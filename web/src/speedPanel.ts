@@ -433,10 +433,11 @@ export class SpeedPanel {
     const headline = el("p", { class: "headline", "data-testid": "speed-headline" });
     const c256 =
       s.cutoffs.find((r) => Math.abs(r.setting.min_contribution - 1 / 256) < 1e-12) ?? s.cutoffs[0];
-    if (nc && c256 && nc.rays === c256.rays && s.cutoffs.every((r) => r.rays === nc.rays)) {
+    // A cutoff that saves (almost) no rays saves no time either: timing noise is all that differs.
+    if (nc && c256 && s.cutoffs.every((r) => r.rays >= 0.98 * nc.rays)) {
       headline.append(
-        el("strong", {}, "Nothing to cut here: "),
-        `every ray of this scene has full weight or none (no reflective or transparent material reaches the cutoff), so max_depth and min_contribution change neither the rays (${nc.rays.toLocaleString("en")}) nor the image. Try the classroom lesson.`,
+        el("strong", {}, "min_contribution cuts (almost) nothing here: "),
+        `the secondary rays of this scene keep a weight of at least ${cutoffLabel(s.cutoffs.at(-1)?.setting.min_contribution ?? 0)} until max_depth ${s.deepest} stops them, so every cutoff casts about the same rays (${nc.rays.toLocaleString("en")} without one) and the time differences are noise; here only max_depth trades speed for error. Try the classroom lesson (or the full grid), where weights shrink at every bounce.`,
       );
     } else if (nc && c256) {
       const saved = 1 - c256.ms / nc.ms;
