@@ -434,10 +434,10 @@ export class SpeedPanel {
     const c256 =
       s.cutoffs.find((r) => Math.abs(r.setting.min_contribution - 1 / 256) < 1e-12) ?? s.cutoffs[0];
     // A cutoff that saves (almost) no rays saves no time either: timing noise is all that differs.
-    if (nc && c256 && s.cutoffs.every((r) => r.rays >= 0.98 * nc.rays)) {
+    if (nc && c256 && c256.rays >= 0.98 * nc.rays) {
       headline.append(
         el("strong", {}, "min_contribution cuts (almost) nothing here: "),
-        `the secondary rays of this scene keep a weight of at least ${cutoffLabel(s.cutoffs.at(-1)?.setting.min_contribution ?? 0)} until max_depth ${s.deepest} stops them, so every cutoff casts about the same rays (${nc.rays.toLocaleString("en")} without one) and the time differences are noise; here only max_depth trades speed for error. Try the classroom lesson (or the full grid), where weights shrink at every bounce.`,
+        `few rays of this scene fall below a weight of ${cutoffLabel(c256.setting.min_contribution)} before max_depth ${s.deepest} stops them, so that cutoff casts about the same rays (${c256.rays.toLocaleString("en")} against ${nc.rays.toLocaleString("en")}) and the time difference is noise; here only max_depth trades speed for error. Try the classroom lesson (or the full grid), where weights shrink at every bounce.`,
       );
     } else if (nc && c256) {
       const saved = 1 - c256.ms / nc.ms;
