@@ -354,9 +354,6 @@ fn every_error_is_reported_not_only_the_first() {
 }
 
 #[test]
-#[ignore = "bug: a bad camera field (here fov_y_deg) stops validation before lights and objects \
-            are read (parse.rs `let camera_spec = camera_spec?;`), so their errors appear only \
-            after the camera is fixed"]
 fn a_bad_camera_does_not_hide_object_errors() {
     let src = with(|v| {
         v["objects"][3]["radius"] = json!(-1);
