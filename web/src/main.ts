@@ -1348,7 +1348,8 @@ const labHost: LabHost = {
   overlay,
 };
 const epsilonLab = new EpsilonLab(labHost, labState);
-imageStack.parentElement?.append(epsilonLab.root);
+// in the settings panel, after the form: next to the offset and epsilon it drives
+document.getElementById("controls")?.after(epsilonLab.root);
 const speedPanel = new SpeedPanel(labHost, labState);
 document.querySelector("main.layout")?.after(speedPanel.root);
 const labs = {
