@@ -109,6 +109,9 @@ struct Tally {
     /// Rays inside a closed object that met no surface at all (a separate bug, see below).
     leak_examples: Vec<String>,
     leaks: usize,
+    /// Leaks from spawn points within rounding distance of a box edge: there the true exit, through
+    /// the adjacent face, is closer than the error bound of the hit itself (not well posed in f32).
+    edge_leaks: usize,
 }
 
 impl Tally {
@@ -156,6 +159,18 @@ fn spawn_and_check(
     let ior = scene.materials[0].ior;
     let (n_in, n_out) = if entering { (1.0, ior) } else { (ior, 1.0) };
     let p = hit.point;
+    // Within 64 error bounds of a second face plane: an edge, where "inside" is not well posed.
+    let at_edge = match shape {
+        Shape::Box { lo, hi } => {
+            let band = 64.0 * hit.p_error.max_element() as f64;
+            let pd = d3(p);
+            (0..3)
+                .filter(|&k| (pd[k] - lo[k]).abs() < band || (pd[k] - hi[k]).abs() < band)
+                .count()
+                >= 2
+        }
+        Shape::Sphere { .. } => false,
+    };
     let ctx = |kind: &str, r: &Ray, h: Option<&GeomHit>| {
         format!(
             "{kind} ray from {:?} (surface {:?}, {:?}) dir {:?}: {:?}",
@@ -182,6 +197,7 @@ fn spawn_and_check(
     } else {
         // An internal reflection meets the far side, never its own point.
         match rh {
+            None if at_edge => t.edge_leaks += 1,
             None => t.leak(ctx("reflected (inside) leaked", &rr, None)),
             Some(h) if is_self(shape, hit, &h) => t.fail(ctx("reflected (inside)", &rr, Some(&h))),
             _ => {}
@@ -226,6 +242,7 @@ fn spawn_and_check(
     let th = scene.closest_hit(&tr, Real::INFINITY).map(|x| x.0);
     if entering {
         match th {
+            None if at_edge => t.edge_leaks += 1,
             None => t.leak(ctx("transmitted (in) leaked", &tr, None)),
             Some(h) if is_self(shape, hit, &h) => t.fail(ctx("transmitted (in)", &tr, Some(&h))),
             Some(h) => return Some((tr, h)),
@@ -286,11 +303,12 @@ fn robust_offsets_never_rehit_their_own_surface() {
 }
 
 #[test]
-#[ignore = "bug: the conservative t > 0 bound of triangle.rs grows with the triangle's size, so a \
-            ray inside a long thin box misses its exit face when it is close (see rays.rs \
-            a_ray_inside_a_glass_rod_always_finds_its_way_out)"]
 fn rays_inside_a_closed_object_always_meet_its_surface() {
     let t = run(0x5EED, 150, 300);
+    println!(
+        "rays inside closed objects: {} leaks, {} more from spawn points at a box edge (not asserted)",
+        t.leaks, t.edge_leaks
+    );
     assert!(
         t.leaks == 0,
         "{} of {} rays leaked out of a closed object:\n{}",

@@ -892,9 +892,6 @@ fn with_a_fixed_offset_rays_inside_a_glass_rod_find_their_way_out() {
 }
 
 #[test]
-#[ignore = "bug: triangle.rs's conservative t > 0 bound (delta_t) grows with the triangle's extent \
-            along the ray, so inside a long thin box the exit face is rejected when it is near and \
-            the transmitted ray escapes without a hit (robust offset only)"]
 fn a_ray_inside_a_glass_rod_always_finds_its_way_out() {
     let s = session(&glass_rod()); // robust offset
     let (inside, leaks) = rod_leaks(&s);

@@ -125,11 +125,43 @@ pub fn candidate(ray: &Ray, p: &[V3; 3], t_max: Real, conservative: bool) -> Opt
     let max_e = V3::new(e0, e1, e2).abs().max_element();
     let delta_t =
         3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
-    if !(t > delta_t) {
+    // pbrt's bound grows with the triangle's extent along the ray, so a long face seen nearly
+    // edge-on loses true hits close to the origin (a ray inside a glass rod escaped through its
+    // side). Such a hit is still certain when the origin is certainly off the triangle's plane
+    // on the side the ray heads from: then the exact edge tests above already placed it inside.
+    if !(t > delta_t || (t > 0.0 && certainly_ahead(ray, p))) {
         return None;
     }
 
     Some(Candidate { t, b: [b0, b1, b2] })
+}
+
+/// Whether the triangle's plane is certainly ahead of the ray: the origin's signed distance to
+/// the plane (measured from the nearest vertex) and `d·n` both exceed their rounding-error bounds
+/// and have the signs of a ray moving toward the plane. A ray spawned from the triangle itself
+/// moves away from its plane, so this never admits a self-intersection.
+#[inline]
+fn certainly_ahead(ray: &Ray, p: &[V3; 3]) -> bool {
+    let (o, d) = (ray.origin, ray.dir);
+    let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+    let mut near = p[0];
+    for &v in &p[1..] {
+        if (v - o).length_squared() < (near - o).length_squared() {
+            near = v;
+        }
+    }
+    let a = near - o;
+    let dist = a.dot(normal);
+    // The rounded normal tilts the plane by about an ulp across the triangle's extent.
+    let extent = (p[0] - near)
+        .abs()
+        .max((p[1] - near).abs())
+        .max((p[2] - near).abs())
+        .max_element();
+    let dist_err = gamma(5) * a.abs().dot(normal.abs()) + gamma(4) * extent;
+    let den = d.dot(normal);
+    let den_err = gamma(3) * d.abs().dot(normal.abs());
+    dist.abs() > dist_err && den.abs() > den_err && (dist > 0.0) == (den > 0.0)
 }
 
 /// The hit point from barycentrics, with pbrt-v4's bound on its error.
