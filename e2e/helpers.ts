@@ -73,6 +73,8 @@ export async function clickPixel(page: Page, x: number, y: number): Promise<void
   const canvas = page.getByTestId("image");
   // Let any tree in flight land first, so the layout is settled before measuring.
   await page.waitForFunction(() => document.getElementById("ray-tree")?.dataset.treeState !== "loading");
+  // A focused input lower on the page (the settings) may have scrolled the image out of view.
+  await canvas.scrollIntoViewIfNeeded();
   const box = await canvas.boundingBox();
   const size = await canvas.evaluate((c: HTMLCanvasElement) => [c.width, c.height]);
   if (!box || !size[0] || !size[1]) throw new Error("image canvas has no box");
