@@ -14,7 +14,7 @@
 // Every figure is the median of --runs runs (default 3); the load average is recorded around each
 // group so noise from other jobs on the machine shows.
 // Usage: node scripts/bench-perf.mjs [--runs N] [--scenes a,b] [--no-build] [--no-profile] [--out FILE]
-//                                    [--wait-load L (default: cores; 0: never wait)] [--max-wait S]
+//                                    [--wait-load L (default: cores; 0: never wait)] [--max-wait S] [--report-only]
 import { execFileSync, spawn, spawnSync } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import os from "node:os";
@@ -45,6 +45,8 @@ const only = flag("--scenes", "");
 const outDoc = path.resolve(root, flag("--out", "docs/performance.md"));
 const noBuild = has("--no-build");
 const noProfile = has("--no-profile");
+// Rewrites docs/performance.md from target/bench-scenes/results.json without measuring again.
+const reportOnly = has("--report-only");
 // Before each round, wait (at most MAX_WAIT s) for the 1-minute load average to drop below this.
 const WAIT_LOAD = Number(flag("--wait-load", String(os.cpus().length)));
 const MAX_WAIT = Number(flag("--max-wait", "120"));
@@ -66,6 +68,10 @@ const median = (xs) => {
 };
 const spread = (xs) => (xs.length > 1 ? (Math.max(...xs) - Math.min(...xs)) / median(xs) : 0);
 
+const resultsFile = path.join(sceneDir, "results.json");
+const results = reportOnly
+  ? JSON.parse(readFileSync(resultsFile, "utf8"))
+  : await (async () => {
 // ------------------------------------------------------------------------------------------ 1. build
 if (!noBuild) {
   run("cargo", ["build", "--release", "--bin", "raytree"], { cwd: core });
@@ -329,8 +335,7 @@ if (!noProfile && spawnSync("perf", ["--version"]).status === 0) {
   }
 }
 
-// ------------------------------------------------------------------------------------------ 7. report
-const results = {
+  return {
   date: new Date().toISOString(),
   cores,
   cpu: os.cpus()[0]?.model ?? "?",
@@ -348,10 +353,21 @@ const results = {
   wasm,
   pov,
   povVersion,
+  povNote,
   images,
   profile,
 };
-writeFileSync(path.join(sceneDir, "results.json"), `${JSON.stringify(results, null, 2)}\n`);
+})();
+if (!reportOnly) writeFileSync(resultsFile, `${JSON.stringify(results, null, 2)}\n`);
+
+// ------------------------------------------------------------------------------------------ 7. report
+const { native, wasm, pov, images, profile, loads, povVersion, povNote } = results;
+const scenes = results.scenes;
+const RUNS_ = results.runs;
+const cores_ = results.cores;
+/** The median over rounds of a[i] / b[i] (both timed in the same round, seconds apart). */
+const paired = (a, b) => median(a.map((x, i) => x / b[i]).filter((x) => Number.isFinite(x)));
+
 
 const f0 = (x) => (Number.isFinite(x) ? x.toFixed(0) : "—");
 const f1 = (x) => (Number.isFinite(x) ? x.toFixed(1) : "—");
@@ -364,7 +380,7 @@ const L = [];
 L.push("# Performance");
 L.push("");
 L.push(
-  `Measured by \`npm run bench:perf\` (scripts/bench-perf.mjs) on ${date} UTC, on a machine with **${cores} cores** (${results.cpu}), median of ${RUNS} runs each; 512×512, no anti-aliasing, every scene with reflection and refraction on. Chromium: ${(wasm.userAgent ?? "").replace(/.*(Chrome\/[\d.]+).*/, "$1")} headless (Debian's), the app's own worker pool and tile plan (web/bench.html), after one warm-up frame. POV-Ray: ${povVersion || "not available"}, \`+Q9 -A +WT2\`, its own reported trace time, \`max_trace_level\` = max_depth + 1 and \`adc_bailout\` = min_contribution (\`raytree export-pov\`).${povNote ? ` ${povNote}` : ""}`,
+  `Measured by \`npm run bench:perf\` (scripts/bench-perf.mjs) on ${date} UTC, on a machine with **${cores_} cores_** (${results.cpu}), median of ${RUNS_} runs each; 512×512, no anti-aliasing, every scene with reflection and refraction on. Chromium: ${(wasm.userAgent ?? "").replace(/.*(Chrome\/[\d.]+).*/, "$1")} headless (Debian's), the app's own worker pool and tile plan (web/bench.html), after one warm-up frame. POV-Ray: ${povVersion || "not available"}, \`+Q9 -A +WT2\`, its own reported trace time, \`max_trace_level\` = max_depth + 1 and \`adc_bailout\` = min_contribution (\`raytree export-pov\`).${povNote ? ` ${povNote}` : ""}`,
 );
 L.push("");
 L.push(
@@ -376,16 +392,19 @@ const mesh = scenes.find((s) => s.id === "torus");
 const w = (id, key) => wasm[id]?.[key];
 L.push("## The three ratios");
 L.push("");
-L.push(`| ratio | scene | measured (medians) | from the best of ${RUNS} | goal | |`);
-L.push("|---|---|---:|---:|---:|---|");
+L.push(
+  `| ratio | scene | median of the ${RUNS_} per-round ratios | from the medians | from the best runs | goal | |`,
+);
+L.push("|---|---|---:|---:|---:|---:|---|");
 for (const s of [main, mesh].filter(Boolean)) {
   const chrome2 = w(s.id, "simd-2")?.medianMs;
   const goal = s.id === "classroom" ? 8 : 3;
   if (pov[s.id] && chrome2) {
     const r = pov[s.id].ms / chrome2;
     const rb = pov[s.id].best_ms / w(s.id, "simd-2").best_ms;
+    const rp = paired(pov[s.id].all_ms, w(s.id, "simd-2").all_ms);
     L.push(
-      `| POV-Ray (2 threads) ms / Chromium (2 workers, SIMD) ms | ${s.title} | ${f2(r)}× (${f0(pov[s.id].ms)} / ${f0(chrome2)} ms) | ${f2(rb)}× | ≥ ${goal}× | ${ok(r, goal)} |`,
+      `| POV-Ray (2 threads) ms / Chromium (2 workers, SIMD) ms | ${s.title} | **${f2(rp)}×** | ${f2(r)}× (${f0(pov[s.id].ms)} / ${f0(chrome2)} ms) | ${f2(rb)}× | ≥ ${goal}× | ${ok(rp, goal)} |`,
     );
   }
 }
@@ -396,8 +415,9 @@ for (const s of scenes) {
     const wr = mrays(one.runs[0].rays, one.medianMs);
     const nr = native[s.id][1].mrays_per_s;
     const rb = native[s.id][1].best_ms / one.best_ms;
+    const rp = paired(native[s.id][1].all_ms, one.all_ms);
     L.push(
-      `| wasm${simd === "simd" ? " SIMD" : ""} / native rays/s, 1 thread | ${s.title} | ${pct(wr / nr)} (${f2(wr)} / ${f2(nr)} Mrays/s) | ${pct(rb)} | ≥ 80 % | ${ok(wr / nr, 0.8)} |`,
+      `| wasm${simd === "simd" ? " SIMD" : ""} / native rays/s, 1 thread | ${s.title} | **${pct(rp)}** | ${pct(wr / nr)} (${f2(wr)} / ${f2(nr)} Mrays/s) | ${pct(rb)} | ≥ 80 % | ${ok(rp, 0.8)} |`,
     );
   }
 }
@@ -407,7 +427,10 @@ for (const s of scenes) {
   if (!one || !two) continue;
   const r = one.medianMs / two.medianMs;
   const rb = one.best_ms / two.best_ms;
-  L.push(`| 2 workers / 1 worker throughput (SIMD) | ${s.title} | ${f2(r)}× | ${f2(rb)}× | ≥ 1.8× | ${ok(r, 1.8)} |`);
+  const rp = paired(one.all_ms, two.all_ms);
+  L.push(
+    `| 2 workers / 1 worker throughput (SIMD) | ${s.title} | **${f2(rp)}×** | ${f2(r)}× | ${f2(rb)}× | ≥ 1.8× | ${ok(rp, 1.8)} |`,
+  );
 }
 L.push("");
 L.push(
@@ -419,14 +442,14 @@ L.push("");
 L.push("## Milliseconds per frame (median of the rounds)");
 L.push("");
 L.push(
-  `| scene | primitives | accel. (nodes, build ms) | native 1 thr | native ${cores} thr | wasm 1 w | wasm 2 w | SIMD 1 w | SIMD 2 w | POV-Ray 2 thr (CPU ms) |`,
+  `| scene | primitives | accel. (nodes, build ms) | native 1 thr | native ${cores_} thr | wasm 1 w | wasm 2 w | SIMD 1 w | SIMD 2 w | POV-Ray 2 thr (CPU ms) |`,
 );
 L.push("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|");
 for (const s of scenes) {
   const n = native[s.id];
   const a = n[1].acceleration;
   L.push(
-    `| ${s.title} | ${a.primitives} | ${a.kind}${a.kind === "bvh" ? ` (${a.nodes}, ${f1(a.build_ms)} ms)` : ""} | ${f0(n[1].ms)} | ${f0(n[cores].ms)} | ${f0(w(s.id, "plain-1")?.medianMs)} | ${f0(w(s.id, "plain-2")?.medianMs)} | ${f0(w(s.id, "simd-1")?.medianMs)} | ${f0(w(s.id, "simd-2")?.medianMs)} | ${pov[s.id] ? `${f0(pov[s.id].ms)} (${f0(pov[s.id].cpu_ms)})` : "—"} |`,
+    `| ${s.title} | ${a.primitives} | ${a.kind}${a.kind === "bvh" ? ` (${a.nodes}, ${f1(a.build_ms)} ms)` : ""} | ${f0(n[1].ms)} | ${f0(n[cores_].ms)} | ${f0(w(s.id, "plain-1")?.medianMs)} | ${f0(w(s.id, "plain-2")?.medianMs)} | ${f0(w(s.id, "simd-1")?.medianMs)} | ${f0(w(s.id, "simd-2")?.medianMs)} | ${pov[s.id] ? `${f0(pov[s.id].ms)} (${f0(pov[s.id].cpu_ms)})` : "—"} |`,
   );
 }
 L.push("");
@@ -435,7 +458,7 @@ L.push(
     scenes
       .map(
         (s) =>
-          `${s.id}: native ${pct(native[s.id][1].spread)}/${pct(native[s.id][cores].spread)}, wasm SIMD ${pct(w(s.id, "simd-1")?.spread ?? 0)}/${pct(w(s.id, "simd-2")?.spread ?? 0)}${pov[s.id] ? `, POV-Ray ${pct(pov[s.id].spread)}` : ""}`,
+          `${s.id}: native ${pct(native[s.id][1].spread)}/${pct(native[s.id][cores_].spread)}, wasm SIMD ${pct(w(s.id, "simd-1")?.spread ?? 0)}/${pct(w(s.id, "simd-2")?.spread ?? 0)}${pov[s.id] ? `, POV-Ray ${pct(pov[s.id].spread)}` : ""}`,
       )
       .join("; ") +
     ".",
@@ -465,7 +488,10 @@ L.push("## Image identity (512×512, per channel, 8-bit)");
 L.push("");
 L.push("| scene | native vs wasm | native vs wasm SIMD | wasm vs wasm SIMD |");
 L.push("|---|---|---|---|");
-const cell = (c) => `max ${c.max} · ${(c.over1 * 100).toFixed(3)} % > 1 level · ${(c.over0 * 100).toFixed(3)} % differ`;
+const cell = (c) => {
+  const n = (f) => Math.round(f * 512 * 512);
+  return `max ${c.max} · ${n(c.over1)} px > 1 level (${(c.over1 * 100).toFixed(4)} %) · ${n(c.over0)} px differ at all`;
+};
 for (const s of scenes) {
   const im = images[s.id];
   L.push(`| ${s.title} | ${cell(im["native vs wasm"])} | ${cell(im["native vs wasm SIMD"])} | ${cell(im["wasm vs wasm SIMD"])} |`);
