@@ -51,7 +51,12 @@ pub fn load_without_accel(src: &str) -> Result<Loaded, Report> {
     };
     let mut reader = Reader::default();
     let scene = build(&mut reader, &value);
-    let positions = locate_paths(src);
+    // Positions are only needed to place diagnostics; a clean scene skips the scan.
+    let positions = if reader.errors.is_empty() && reader.warnings.is_empty() {
+        Default::default()
+    } else {
+        locate_paths(src)
+    };
     let place = |mut d: Diagnostic| {
         // Point at the deepest located prefix of the path (a missing field has no position of its own).
         let mut p = d.path.as_str();
