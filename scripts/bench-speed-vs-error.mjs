@@ -168,29 +168,39 @@ for (const [name, list] of byScene) {
   body += "\n";
 }
 
-// The recommendation comes from the numbers: the cutoff that loses no visible accuracy on any
-// scene at the default depth, and what it saves.
+// The recommendation comes from the numbers: at the default depth, how much error each cutoff
+// adds over no cutoff (max_depth's own error is the same for every cutoff), and what it saves.
 const cutoffs = [0, 1 / 1024, 1 / 256, 1 / 64, 1 / 16];
-let rec = "## Recommended default\n\n| min_contribution (f32, robust, max_depth 5) | worst max diff over scenes | worst share > 1 level | total ms over scenes | rays over scenes |\n|---|---|---|---|---|\n";
+const at = (list, c) =>
+  list.find(
+    (r) => r.precision === "f32" && r.offset === "robust" && r.max_depth === 5 && Math.abs(r.min_contribution - c) < 1e-12,
+  );
+let rec =
+  "## Recommended default\n\nf32, robust, `max_depth` 5. The error each cutoff adds is measured against the same depth without a cutoff (the error that depth 5 itself leaves is the same for every cutoff and is in the per-scene tables).\n\n| min_contribution | worst added share of pixels > 1 level | worst added RMSE | total ms over scenes | rays over scenes | rays saved |\n|---|---|---|---|---|---|\n";
 let chosen = null;
+let rays0 = 0;
 for (const c of cutoffs) {
-  const picked = [...byScene.values()]
-    .map((list) =>
-      list.find(
-        (r) => r.precision === "f32" && r.offset === "robust" && r.max_depth === 5 && Math.abs(r.min_contribution - c) < 1e-12,
-      ),
-    )
-    .filter(Boolean);
-  const worst = Math.max(...picked.map((r) => r.max_diff));
-  const share = Math.max(...picked.map((r) => r.share_over_one));
-  const ms = picked.reduce((s, r) => s + r.ms, 0);
-  const rays = picked.reduce((s, r) => s + r.rays.total, 0);
-  rec += `| ${mc(c)} | ${worst} | ${fmt(share * 100)} % | ${fmt(ms, 1)} | ${rays} |\n`;
-  if (share <= 0.001) chosen = { c, ms, rays };
+  let addShare = 0;
+  let addRmse = 0;
+  let ms = 0;
+  let rays = 0;
+  for (const list of byScene.values()) {
+    const r = at(list, c);
+    const z = at(list, 0);
+    if (!r || !z) continue;
+    addShare = Math.max(addShare, r.share_over_one - z.share_over_one);
+    addRmse = Math.max(addRmse, r.rmse - z.rmse);
+    ms += r.ms;
+    rays += r.rays.total;
+  }
+  if (c === 0) rays0 = rays;
+  rec += `| ${mc(c)} | ${fmt(addShare * 100)} % | ${fmt(addRmse, 3)} | ${fmt(ms, 1)} | ${rays} | ${fmt((1 - rays / rays0) * 100, 1)} % |\n`;
+  if (addShare <= 0.001 && addRmse <= 0.1) chosen = c;
 }
-rec += chosen
-  ? `\nThe largest cutoff that keeps every scene within one level on 99.9 % of its pixels at depth 5 is **${mc(chosen.c)}**; the scenes ship with \`min_contribution\` 0.004 (about 1/256, one 8-bit level) and \`max_depth\` 5, robust offsets.\n`
-  : "\nNo cutoff keeps every scene within one level on 99.9 % of pixels at depth 5; see the per-scene fronts.\n";
+rec +=
+  chosen !== null
+    ? `\nThe largest cutoff that adds error on no more than 0.1 % of any scene's pixels (and at most 0.1 level of RMSE) is **${mc(chosen)}**. The scenes ship with \`min_contribution\` 0.004 (about 1/256: a child that can change the pixel by less than one 8-bit level is not cast) and \`max_depth\` 5, robust offsets: the cutoff buys its saving for almost no error, while the depth limit is what costs accuracy in the mirror-corridor and glass scenes.\n`
+    : "\nEvery cutoff adds visible error on some scene; see the per-scene fronts.\n";
 
 writeFileSync(path.join(docs, "speed-vs-error.md"), `${md}${summary}\n${rec}\n${body}`);
 console.error(`wrote docs/speed-vs-error.md and ${byScene.size} plots in docs/speed-vs-error/`);
