@@ -194,68 +194,8 @@ pub fn segment_point_distance(a: DVec3, b: DVec3, c: DVec3) -> f64 {
 /// An icosphere: the icosahedron subdivided `levels` times, vertices on the unit sphere, faces
 /// counter-clockwise seen from outside. Shared vertices are shared by index.
 pub fn icosphere(levels: u32) -> (Vec<DVec3>, Vec<[usize; 3]>) {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut pos: Vec<DVec3> = [
-        (-1.0, t, 0.0),
-        (1.0, t, 0.0),
-        (-1.0, -t, 0.0),
-        (1.0, -t, 0.0),
-        (0.0, -1.0, t),
-        (0.0, 1.0, t),
-        (0.0, -1.0, -t),
-        (0.0, 1.0, -t),
-        (t, 0.0, -1.0),
-        (t, 0.0, 1.0),
-        (-t, 0.0, -1.0),
-        (-t, 0.0, 1.0),
-    ]
-    .iter()
-    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
-    .collect();
-    let mut faces: Vec<[usize; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut mid = std::collections::HashMap::new();
-        let mut midpoint = |a: usize, b: usize, pos: &mut Vec<DVec3>| -> usize {
-            let key = (a.min(b), a.max(b));
-            *mid.entry(key).or_insert_with(|| {
-                pos.push(((pos[a] + pos[b]) * 0.5).normalize());
-                pos.len() - 1
-            })
-        };
-        let mut next = Vec::with_capacity(faces.len() * 4);
-        for f in &faces {
-            let a = midpoint(f[0], f[1], &mut pos);
-            let b = midpoint(f[1], f[2], &mut pos);
-            let c = midpoint(f[2], f[0], &mut pos);
-            next.push([f[0], a, c]);
-            next.push([f[1], b, a]);
-            next.push([f[2], c, b]);
-            next.push([a, b, c]);
-        }
-        faces = next;
-    }
-    (pos, faces)
+    let (pos, tris) = raytree::meshgen::icosphere(levels, [0.0; 3], 1.0);
+    (pos.into_iter().map(DVec3::from).collect(), tris)
 }
 
 /// Applies `p ↦ s·p + t` to every point-valued field of a scene JSON value (camera eye and
