@@ -2,6 +2,7 @@
 // filling its iframe: embed.html?lesson=…&pixel=X,Y&step=N (plus any tracer setting of the app's
 // links). Renders in workers with transferable buffers (no SharedArrayBuffer, no special headers), so
 // it runs in an iframe of any origin.
+import { $ } from "./dom";
 import "./embed.css";
 import { drawTree, farDistanceFor } from "./draw";
 import { diagnosticText, parseErrorText } from "./errors";
@@ -16,11 +17,6 @@ import { flatten } from "./tree";
 import { type RayTree, type SceneInfo, TERM_NAMES, type TermName, type TracerOptions } from "./types";
 import { parseState, serializeState } from "./urlState";
 
-function $<T extends HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`missing #${id}`);
-  return el as T;
-}
 const imageCanvas = $<HTMLCanvasElement>("image");
 const overlay = $<HTMLCanvasElement>("overlay");
 const stack = $<HTMLDivElement>("image-stack");

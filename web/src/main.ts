@@ -1,6 +1,8 @@
 // Ray Tree Lab: the page. Renders the lesson's scene in workers, traces the selected pixel, and shows
 // its ray tree over the image, in a second (orbiting) view, and as an ARIA tree.
+
 import { cameraFrame, orbitCamera, orbitOf } from "./camera";
+import { $ } from "./dom";
 import { type DrawnSegment, drawSceneSchematic, drawTree, farDistanceFor, KIND_COLOURS, pick } from "./draw";
 import { SceneEditor } from "./editor";
 import { embedSnippet } from "./embedCode";
@@ -39,11 +41,6 @@ import { emptyState, type Orbit, parseState, serializeState, type UrlState } fro
 import { validateScene } from "./validateScene";
 
 // ---------------------------------------------------------------------------------------------- DOM
-function $<T extends HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`missing #${id}`);
-  return el as T;
-}
 const imageCanvas = $<HTMLCanvasElement>("image");
 const overlay = $<HTMLCanvasElement>("overlay");
 const imageStack = $<HTMLDivElement>("image-stack");
