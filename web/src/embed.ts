@@ -14,8 +14,8 @@ import { simdPreference, workerName } from "./simd";
 import { Stepper } from "./stepper";
 import { makeTiles } from "./tiles";
 import { flatten } from "./tree";
-import { type RayTree, type SceneInfo, TERM_NAMES, type TermName, type TracerOptions } from "./types";
-import { parseState, serializeState } from "./urlState";
+import type { RayTree, SceneInfo } from "./types";
+import { parseState, serializeState, tracerOptions } from "./urlState";
 
 const imageCanvas = $<HTMLCanvasElement>("image");
 const overlay = $<HTMLCanvasElement>("overlay");
@@ -48,18 +48,7 @@ const workers = state.workers ?? Math.max(1, Math.min(4, navigator.hardwareConcu
 const pool = new RenderPool(Array.from({ length: workers }, makeWorker));
 const tracer = new RenderPool([makeWorker()]);
 
-function optionsJson(): string {
-  const o: TracerOptions = {};
-  if (state.max_depth !== null) o.max_depth = state.max_depth;
-  if (state.min_contribution !== null) o.min_contribution = state.min_contribution;
-  if (state.epsilon !== null) o.epsilon = state.epsilon;
-  if (state.offset !== null) o.offset = state.offset;
-  o.terms = Object.fromEntries(TERM_NAMES.map((t) => [t, !state.off.includes(t)])) as Record<
-    TermName,
-    boolean
-  >;
-  return JSON.stringify(o);
-}
+const optionsJson = (): string => JSON.stringify(tracerOptions(state));
 
 function writeUrl(): void {
   const q = serializeState({ ...state, orbit: null });

@@ -33,11 +33,10 @@ import {
   type RenderSettings,
   type SceneInfo,
   TERM_NAMES,
-  type TermName,
   type TracerOptions,
   type Vec3,
 } from "./types";
-import { emptyState, type Orbit, parseState, serializeState, type UrlState } from "./urlState";
+import { emptyState, type Orbit, parseState, serializeState, tracerOptions, type UrlState } from "./urlState";
 import { validateScene } from "./validateScene";
 
 // ---------------------------------------------------------------------------------------------- DOM
@@ -228,18 +227,7 @@ document.getElementById("copy-embed")?.addEventListener("click", async (ev) => {
 });
 
 // ---------------------------------------------------------------------------------------------- options
-function optionsObject(): TracerOptions {
-  const o: TracerOptions = {};
-  if (state.max_depth !== null) o.max_depth = state.max_depth;
-  if (state.min_contribution !== null) o.min_contribution = state.min_contribution;
-  if (state.epsilon !== null) o.epsilon = state.epsilon;
-  if (state.offset !== null) o.offset = state.offset;
-  o.terms = Object.fromEntries(TERM_NAMES.map((t) => [t, !state.off.includes(t)])) as Record<
-    TermName,
-    boolean
-  >;
-  return o;
-}
+const optionsObject = (): TracerOptions => tracerOptions(state);
 const optionsJson = (): string => JSON.stringify(optionsObject());
 
 function writeUrl(): void {

@@ -1,6 +1,6 @@
 // The view's state in the URL: ?lesson=…&pixel=X,Y&max_depth=…&min_contribution=…&epsilon=…
 // &offset=robust|fixed|none&shadows=off&…&orbit=yaw,pitch,distance — a link reopens the same view.
-import { type OffsetMethod, TERM_NAMES, type TermName } from "./types";
+import { type OffsetMethod, TERM_NAMES, type TermName, type TracerOptions } from "./types";
 
 export interface Orbit {
   yaw: number;
@@ -147,4 +147,19 @@ export function serializeState(state: UrlState): string {
   if (state.presenter) q.set("presenter", "1");
   const s = q.toString().replace(/%2C/g, ",");
   return s ? `?${s}` : "";
+}
+
+/** The core's `set_options` overrides a view's state asks for: only the settings the link sets
+ * (the scene's own apply otherwise), and every term switch. */
+export function tracerOptions(state: UrlState): TracerOptions {
+  const o: TracerOptions = {};
+  if (state.max_depth !== null) o.max_depth = state.max_depth;
+  if (state.min_contribution !== null) o.min_contribution = state.min_contribution;
+  if (state.epsilon !== null) o.epsilon = state.epsilon;
+  if (state.offset !== null) o.offset = state.offset;
+  o.terms = Object.fromEntries(TERM_NAMES.map((t) => [t, !state.off.includes(t)])) as Record<
+    TermName,
+    boolean
+  >;
+  return o;
 }
