@@ -2,8 +2,10 @@
 //! flattened depth-first (left child next to its parent), ordered traversal with early exit for
 //! closest hits and any-hit traversal for shadow rays. Planes are unbounded and stay outside it.
 
+use std::mem::MaybeUninit;
+
 use crate::geometry::{Candidate, Prim, Ray, Shape};
-use crate::real::{gamma, Real, V3};
+use crate::real::{gamma, max_elem, max_r, min_elem, min_r, vmax, vmin, Real, V3};
 
 /// Primitives per leaf at most; and the bin count of the SAH sweep.
 const MAX_LEAF: usize = 4;
@@ -60,6 +62,8 @@ pub struct Bvh {
     nodes: Vec<Node>,
     /// Indices into the scene's `prims`, in leaf order.
     order: Vec<u32>,
+    /// The shapes of `order`, copied in leaf order so a leaf's tests read one contiguous run.
+    shapes: Vec<Shape>,
 }
 
 /// The bounds of a bounded primitive; `None` for planes.
@@ -104,11 +108,13 @@ impl Bvh {
         let mut bvh = Bvh {
             nodes: Vec::with_capacity(2 * items.len() / MAX_LEAF + 1),
             order: Vec::with_capacity(items.len()),
+            shapes: Vec::new(),
         };
         if !items.is_empty() {
             let n = items.len();
             bvh.build_range(&mut items, 0, n, 0);
         }
+        bvh.shapes = bvh.order.iter().map(|&i| prims[i as usize].shape).collect();
         bvh
     }
 
@@ -225,78 +231,94 @@ impl Bvh {
     }
 
     /// Slab test against the node's box, widened by 2γ(3) so a hit on the box boundary is never
-    /// lost to rounding (pbrt-v4). NaN comparisons fail, so a NaN ray visits nothing.
-    #[inline]
-    fn enter(node: &Node, origin: V3, inv_dir: V3, t_max: Real) -> Option<Real> {
+    /// lost to rounding (pbrt-v4). Written with compare-and-select `min_r`/`max_r` (wasm has no
+    /// minNum instruction). A NaN slab distance (0·∞: the origin on a slab plane of an axis the ray
+    /// runs parallel to) can only widen the interval, never cull; callers reject non-finite rays.
+    /// Returns the entry distance (≥ 0), or +∞ for a miss.
+    #[inline(always)]
+    fn entry(node: &Node, origin: V3, inv_dir: V3, t_max: Real) -> Real {
         let t0 = (node.min - origin) * inv_dir;
         let t1 = (node.max - origin) * inv_dir;
-        let near = t0.min(t1);
-        let far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
-        let t_near = near.max_element().max(0.0);
-        let t_far = far.min_element().min(t_max);
-        (t_near <= t_far).then_some(t_near)
+        let near = vmin(t0, t1);
+        let far = vmax(t0, t1) * (1.0 + 2.0 * gamma(3));
+        let t_near = max_r(max_elem(near), 0.0);
+        let t_far = min_r(min_elem(far), t_max);
+        if t_near <= t_far {
+            t_near
+        } else {
+            Real::INFINITY
+        }
     }
 
     /// The nearest candidate among the BVH's primitives with `t < t_max` (not yet finished).
+    /// Both children's boxes are tested at their parent; the nearer entered child is visited
+    /// first and the other is stacked with its entry distance, skipped when popped if a hit
+    /// nearer than that has been found since.
     #[inline]
-    pub fn closest(
-        &self,
-        prims: &[Prim],
-        ray: &Ray,
-        t_max: Real,
-        conservative: bool,
-    ) -> Option<(Candidate, u32)> {
-        if self.nodes.is_empty() {
+    pub fn closest(&self, ray: &Ray, t_max: Real, conservative: bool) -> Option<(Candidate, u32)> {
+        if self.nodes.is_empty() || !(ray.origin.is_finite() && ray.dir.is_finite()) {
             return None;
         }
         let inv_dir = V3::ONE / ray.dir;
-        let neg = [ray.dir.x < 0.0, ray.dir.y < 0.0, ray.dir.z < 0.0];
         let mut best: Option<(Candidate, u32)> = None;
         let mut t_best = t_max;
-        let mut stack = [0u32; STACK];
+        if Self::entry(&self.nodes[0], ray.origin, inv_dir, t_best) == Real::INFINITY {
+            return None;
+        }
+        // Not zero-filled: 512 bytes per ray cost a `memset` call (2 % of a frame). Entries below
+        // `sp` are always written before they are read.
+        let mut stack = [MaybeUninit::<(u32, Real)>::uninit(); STACK];
         let mut sp = 0usize;
         let mut index = 0usize;
         loop {
             let node = &self.nodes[index];
-            if Self::enter(node, ray.origin, inv_dir, t_best).is_some() {
-                if node.count > 0 {
-                    let first = node.first as usize;
-                    for &pi in &self.order[first..first + node.count as usize] {
-                        if let Some(h) =
-                            prims[pi as usize]
-                                .shape
-                                .candidate(ray, t_best, conservative)
-                        {
-                            t_best = h.t;
-                            best = Some((h, pi));
-                        }
+            if node.count > 0 {
+                let first = node.first as usize;
+                let last = first + node.count as usize;
+                for (k, shape) in self.shapes[first..last].iter().enumerate() {
+                    if let Some(h) = shape.candidate(ray, t_best, conservative) {
+                        t_best = h.t;
+                        best = Some((h, self.order[first + k]));
                     }
+                }
+            } else {
+                let (a, b) = (index + 1, node.first as usize);
+                let ta = Self::entry(&self.nodes[a], ray.origin, inv_dir, t_best);
+                let tb = Self::entry(&self.nodes[b], ray.origin, inv_dir, t_best);
+                let (near, t_near, far, t_far) = if ta <= tb {
+                    (a, ta, b, tb)
                 } else {
-                    // Visit the child on the ray's near side first.
-                    let (near, far) = if neg[node.axis as usize] {
-                        (node.first as usize, index + 1)
-                    } else {
-                        (index + 1, node.first as usize)
-                    };
-                    stack[sp] = far as u32;
-                    sp += 1;
+                    (b, tb, a, ta)
+                };
+                if t_near != Real::INFINITY {
+                    if t_far != Real::INFINITY {
+                        stack[sp] = MaybeUninit::new((far as u32, t_far));
+                        sp += 1;
+                    }
                     index = near;
                     continue;
                 }
             }
-            if sp == 0 {
-                break;
+            // Pop the next stacked node that can still hold a hit nearer than the best so far.
+            loop {
+                if sp == 0 {
+                    return best;
+                }
+                sp -= 1;
+                // SAFETY: `stack[sp]` was written by the push that raised `sp` above it.
+                let (i, t) = unsafe { stack[sp].assume_init() };
+                if t <= t_best {
+                    index = i as usize;
+                    break;
+                }
             }
-            sp -= 1;
-            index = stack[sp] as usize;
         }
-        best
     }
 
     /// Whether any BVH primitive lies on the ray with `t < t_max`; stops at the first found.
     #[inline]
-    pub fn any_hit(&self, prims: &[Prim], ray: &Ray, t_max: Real, conservative: bool) -> bool {
-        if self.nodes.is_empty() {
+    pub fn any_hit(&self, ray: &Ray, t_max: Real, conservative: bool) -> bool {
+        if self.nodes.is_empty() || !(ray.origin.is_finite() && ray.dir.is_finite()) {
             return false;
         }
         let inv_dir = V3::ONE / ray.dir;
@@ -305,15 +327,11 @@ impl Bvh {
         let mut index = 0usize;
         loop {
             let node = &self.nodes[index];
-            if Self::enter(node, ray.origin, inv_dir, t_max).is_some() {
+            if Self::entry(node, ray.origin, inv_dir, t_max) != Real::INFINITY {
                 if node.count > 0 {
                     let first = node.first as usize;
-                    for &pi in &self.order[first..first + node.count as usize] {
-                        if prims[pi as usize]
-                            .shape
-                            .candidate(ray, t_max, conservative)
-                            .is_some()
-                        {
+                    for shape in &self.shapes[first..first + node.count as usize] {
+                        if shape.candidate(ray, t_max, conservative).is_some() {
                             return true;
                         }
                     }

@@ -12,6 +12,7 @@ pub mod meshgen;
 pub mod offset;
 pub mod optics;
 pub mod options;
+pub mod phong;
 pub mod real;
 pub mod recorder;
 pub mod render;

@@ -63,9 +63,9 @@ pub fn refract(d: V3, n: V3, n_in: Real, n_out: Real) -> Refraction {
 /// In f32, `1 − cos²` cancels badly near grazing and near 1: with β = 1.0001 the f32 test was
 /// off by up to ~2000 ulps of the cosine, and for β = 1.5 by a few (hard case 6: 6013 of 66138
 /// decisions near the critical angle differed from the exact predicate). Here it is evaluated
-/// in f64 with error-free transformations: β² and cos² as exact double-f64 products (FMA
+/// in f64 with error-free transformations: β² and cos² as exact double-f64 products (Dekker
 /// residuals; for f32 inputs the low parts are 0), the rounding of `1 − cos²` recovered by
-/// Fast2Sum, that of the product by its FMA residual, and `p − 1` exact near the boundary
+/// Fast2Sum, that of the product by its Dekker residual, and `p − 1` exact near the boundary
 /// (Sterbenz): the sign is exact but for terms of relative size ~2^-100 (f64 build) or exactly
 /// (f32 build, checked against integer arithmetic in hard case 6).
 #[inline]
@@ -74,14 +74,31 @@ fn snell_excess(beta: Real, cos_in: Real) -> f64 {
     let b = beta as f64;
     let c = cos_in as f64;
     let b2 = b * b;
-    let b2_lo = b.mul_add(b, -b2);
+    let b2_lo = product_error(b, b, b2);
     let c2 = c * c;
-    let c2_lo = c.mul_add(c, -c2);
+    let c2_lo = product_error(c, c, c2);
     let s = 1.0 - c2;
     let s_lo = (-c2 - (s - 1.0)) - c2_lo;
     let p = b2 * s;
-    let p_lo = b2.mul_add(s, -p) + (b2 * s_lo + b2_lo * s);
+    let p_lo = product_error(b2, s, p) + (b2 * s_lo + b2_lo * s);
     (p - 1.0) + p_lo
+}
+
+/// `a·b − p` exactly, for `p = fl(a·b)`, by Dekker's product with Veltkamp's splitting (exact
+/// unless `a·b` over- or underflows; here |a·b| ≤ 10^8). Not `mul_add`: neither wasm32 nor
+/// baseline x86-64 has an FMA instruction, and wasm's software `fma` was 4 % of a frame.
+#[inline]
+fn product_error(a: f64, b: f64, p: f64) -> f64 {
+    // 2^27 + 1 splits a 53-bit significand into two halves of at most 26 bits.
+    const SPLIT: f64 = 134_217_729.0;
+    let split = |x: f64| {
+        let c = SPLIT * x;
+        let hi = c - (c - x);
+        (hi, x - hi)
+    };
+    let (a_hi, a_lo) = split(a);
+    let (b_hi, b_lo) = split(b);
+    ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo
 }
 
 #[cfg(test)]
@@ -93,6 +110,16 @@ mod tests {
         let r = refract(-V3::Y, V3::Y, 1.0, 1.5);
         let t = r.dir.unwrap();
         assert!((t - (-V3::Y)).length() < 1e-6, "{t:?}");
+    }
+
+    #[test]
+    fn dekker_product_error_is_exact() {
+        // (1 + 2^-30)^2 = 1 + 2^-29 + 2^-60: the f64 product drops the 2^-60.
+        let a = 1.0 + 2f64.powi(-30);
+        let p = a * a;
+        assert_eq!(product_error(a, a, p), 2f64.powi(-60));
+        let (x, y) = (0.1f64, 1.7f64);
+        assert_eq!(product_error(x, y, x * y), x.mul_add(y, -(x * y)));
     }
 
     #[test]

@@ -53,3 +53,52 @@ pub fn next_up(x: Real) -> Real {
 pub fn next_down(x: Real) -> Real {
     x.next_down()
 }
+
+// Minimum and maximum as a compare and a select. `f32::min`/`max` (IEEE minNum, NaN-ignoring) have
+// no wasm32 instruction and compile to calls of `fminf`/`fmaxf` there; the hot paths use these
+// instead. With a NaN operand `min_r`/`max_r` return the second argument; the component
+// reductions are for NaN-free vectors (with a NaN they return some component or NaN).
+
+/// `a` if `a < b`, else `b`.
+#[inline(always)]
+pub fn min_r(a: Real, b: Real) -> Real {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `a` if `a > b`, else `b`.
+#[inline(always)]
+pub fn max_r(a: Real, b: Real) -> Real {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The largest component.
+#[inline(always)]
+pub fn max_elem(v: V3) -> Real {
+    max_r(max_r(v.x, v.y), v.z)
+}
+
+/// The smallest component.
+#[inline(always)]
+pub fn min_elem(v: V3) -> Real {
+    min_r(min_r(v.x, v.y), v.z)
+}
+
+/// Per-component `min_r`.
+#[inline(always)]
+pub fn vmin(a: V3, b: V3) -> V3 {
+    V3::new(min_r(a.x, b.x), min_r(a.y, b.y), min_r(a.z, b.z))
+}
+
+/// Per-component `max_r`.
+#[inline(always)]
+pub fn vmax(a: V3, b: V3) -> V3 {
+    V3::new(max_r(a.x, b.x), max_r(a.y, b.y), max_r(a.z, b.z))
+}

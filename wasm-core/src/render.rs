@@ -13,12 +13,15 @@ use crate::tree::{Node, Settings, TreeRecorder};
 
 /// The 8-bit value of a colour channel: clamp to [0, 1], scale by 255, round to nearest.
 /// NaN (which the tracer should never produce) maps to 0 rather than poisoning the image.
+/// `floor(v + 0.5)` (the cast truncates a non-negative value) is `round(v)` here: `v` is an f32
+/// colour times 255, at most 32 significant bits, so `v + 0.5` is exact in f64; and it avoids
+/// `round`, a libm call in wasm (1 % of a frame).
 #[inline]
 pub fn to_u8(c: f64) -> u8 {
     if c.is_nan() {
         return 0;
     }
-    (c.clamp(0.0, 1.0) * 255.0).round() as u8
+    (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
 #[inline]

@@ -12,7 +12,8 @@ use crate::geometry::Ray;
 use crate::offset::offset_origin;
 use crate::optics::{reflect, refract};
 use crate::options::{OffsetMethod, RenderOptions};
-use crate::real::{Real, V3};
+use crate::phong::specular_power;
+use crate::real::{max_elem, max_r, Real, V3};
 use crate::recorder::{
     HitEvent, PruneReason, PrunedEvent, RayEvent, RayKind, Recorder, ShadowEvent, Spawn, Terms,
 };
@@ -33,7 +34,7 @@ pub struct Tracer<'a> {
 
 #[inline]
 fn any_positive(c: V3) -> bool {
-    c.max_element() > 0.0
+    max_elem(c) > 0.0
 }
 
 impl<'a> Tracer<'a> {
@@ -65,7 +66,7 @@ impl<'a> Tracer<'a> {
     fn stop_reason(&self, depth: u32, w: V3) -> Option<PruneReason> {
         if depth >= self.opts.max_depth {
             Some(PruneReason::MaxDepth)
-        } else if w.max_element() < self.opts.min_contribution {
+        } else if max_elem(w) < self.opts.min_contribution {
             Some(PruneReason::MinContribution)
         } else {
             None
@@ -213,11 +214,12 @@ impl<'a> Tracer<'a> {
                     }
                     if use_specular {
                         let r = 2.0 * n_dot_l * n - l;
-                        let r_dot_v = r.dot(v).max(0.0);
+                        let r_dot_v = max_r(r.dot(v), 0.0);
                         // max(0, R·V)^shininess is 0 when R·V ≤ 0, except 0^0 = 1: skip only the
                         // powf that cannot contribute.
                         if r_dot_v > 0.0 || m.shininess == 0.0 {
-                            terms.specular += m.specular * light.color * r_dot_v.powf(m.shininess);
+                            terms.specular +=
+                                m.specular * light.color * specular_power(r_dot_v, m.shininess);
                         }
                     }
                 }

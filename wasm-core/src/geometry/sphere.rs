@@ -4,7 +4,7 @@
 //! point is projected back onto the sphere, so its error bound is a few ulps of its magnitude.
 
 use super::{Candidate, GeomHit, Ray};
-use crate::real::{gamma, Real, V3};
+use crate::real::{gamma, max_elem, Real, V3};
 
 /// `conservative`: reject roots within their rounding error of 0 (see `Shape::intersect_with`).
 /// Only the root is computed here; `finish` makes the hit (closest-hit loops call it once).
@@ -37,17 +37,33 @@ pub fn candidate(
     }
     // The roots carry a rounding error that grows with the distance to the sphere; a root inside
     // that band cannot be told from 0 and is rejected (pbrt's conservative `t > 0` test).
-    let t_err = if conservative {
-        gamma(8) * (f.length() + radius) / a.sqrt()
+    let t = if !conservative {
+        if t0 > 0.0 {
+            t0
+        } else if t1 > 0.0 {
+            t1
+        } else {
+            return None;
+        }
     } else {
-        0.0
-    };
-    let t = if t0 > t_err {
-        t0
-    } else if t1 > t_err {
-        t1
-    } else {
-        return None;
+        // `t_err = γ(8)(|f| + r)/√a` needs two square roots; most roots are far beyond it, which
+        // a bound without roots shows (|f| ≤ |f|₁, √a ≥ max|dᵢ|; γ(9) covers this bound's own
+        // rounding), so the exact bound is computed only for roots near 0. Same decisions.
+        let d_max = max_elem(d.abs());
+        let quick = gamma(9) * (f.abs().element_sum() + radius);
+        let clear = |t: Real| t * d_max > quick;
+        if clear(t0) {
+            t0
+        } else {
+            let t_err = gamma(8) * (f.length() + radius) / a.sqrt();
+            if t0 > t_err {
+                t0
+            } else if clear(t1) || t1 > t_err {
+                t1
+            } else {
+                return None;
+            }
+        }
     };
     if !(t < t_max) {
         return None;

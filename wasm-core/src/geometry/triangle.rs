@@ -5,7 +5,7 @@
 //! and the `t > 0` test is conservative by the error bound of pbrt-v4 §6.8.
 
 use super::{Candidate, GeomHit, Ray};
-use crate::real::{gamma, Real, V3};
+use crate::real::{gamma, max_elem, vmax, Real, V3};
 
 #[inline]
 fn permute(v: V3, kx: usize, ky: usize, kz: usize) -> V3 {
@@ -100,10 +100,10 @@ pub fn candidate(ray: &Ray, p: &[V3; 3], t_max: Real, conservative: bool) -> Opt
 
     // pbrt-v4's bounds (§6.8.4) on the rounding error of the sheared coordinates and of each
     // edge function.
-    let max_zt = V3::new(p0t.z, p1t.z, p2t.z).abs().max_element();
+    let max_zt = max_elem(V3::new(p0t.z, p1t.z, p2t.z).abs());
     let delta_z = gamma(3) * max_zt;
-    let max_xt = V3::new(p0t.x, p1t.x, p2t.x).abs().max_element();
-    let max_yt = V3::new(p0t.y, p1t.y, p2t.y).abs().max_element();
+    let max_xt = max_elem(V3::new(p0t.x, p1t.x, p2t.x).abs());
+    let max_yt = max_elem(V3::new(p0t.y, p1t.y, p2t.y).abs());
     let delta_x = gamma(5) * (max_xt + max_zt);
     let delta_y = gamma(5) * (max_yt + max_zt);
     let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
@@ -122,7 +122,7 @@ pub fn candidate(ray: &Ray, p: &[V3; 3], t_max: Real, conservative: bool) -> Opt
     if !conservative {
         return (t > 0.0).then_some(Candidate { t, b: [b0, b1, b2] });
     }
-    let max_e = V3::new(e0, e1, e2).abs().max_element();
+    let max_e = max_elem(V3::new(e0, e1, e2).abs());
     let delta_t =
         3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
     // pbrt's bound grows with the triangle's extent along the ray, so a long face seen nearly
@@ -153,11 +153,10 @@ fn certainly_ahead(ray: &Ray, p: &[V3; 3]) -> bool {
     let a = near - o;
     let dist = a.dot(normal);
     // The rounded normal tilts the plane by about an ulp across the triangle's extent.
-    let extent = (p[0] - near)
-        .abs()
-        .max((p[1] - near).abs())
-        .max((p[2] - near).abs())
-        .max_element();
+    let extent = max_elem(vmax(
+        (p[0] - near).abs(),
+        vmax((p[1] - near).abs(), (p[2] - near).abs()),
+    ));
     let dist_err = gamma(5) * a.abs().dot(normal.abs()) + gamma(4) * extent;
     let den = d.dot(normal);
     let den_err = gamma(3) * d.abs().dot(normal.abs());

@@ -203,7 +203,7 @@ impl Scene {
             }
         }
         if let Some(bvh) = &self.bvh {
-            if let Some(hit) = bvh.closest(&self.prims, ray, t_best, conservative) {
+            if let Some(hit) = bvh.closest(ray, t_best, conservative) {
                 best = Some(hit);
             }
         }
@@ -222,7 +222,7 @@ impl Scene {
         }) || self
             .bvh
             .as_ref()
-            .is_some_and(|b| b.any_hit(&self.prims, ray, t_max, conservative))
+            .is_some_and(|b| b.any_hit(ray, t_max, conservative))
     }
 
     /// Converts a local-frame point to world coordinates (f64).
