@@ -6,6 +6,7 @@ use crate::real::{gamma, Real, V3};
 
 /// `conservative`: reject hits within t's rounding error of 0 (see `Shape::intersect_with`).
 /// Only the ray parameter is computed here; `finish` makes the hit (closest-hit loops call it once).
+#[inline(always)]
 pub fn candidate(
     ray: &Ray,
     point: V3,

@@ -8,6 +8,7 @@ use crate::real::{gamma, max_elem, Real, V3};
 
 /// `conservative`: reject roots within their rounding error of 0 (see `Shape::intersect_with`).
 /// Only the root is computed here; `finish` makes the hit (closest-hit loops call it once).
+#[inline(always)]
 pub fn candidate(
     ray: &Ray,
     center: V3,

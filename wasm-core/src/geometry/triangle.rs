@@ -35,6 +35,7 @@ fn difference_of_products(a: Real, b: Real, c: Real, d: Real) -> Real {
 
 /// `conservative`: reject hits within t's rounding error of 0 (see `Shape::intersect_with`).
 /// The ray parameter and barycentrics; `finish` makes the hit (closest-hit loops call it once).
+#[inline(always)]
 pub fn candidate(ray: &Ray, p: &[V3; 3], t_max: Real, conservative: bool) -> Option<Candidate> {
     let d_abs = ray.dir.abs();
     // Largest component of the direction becomes z; NaN directions fall through to a reject below.
