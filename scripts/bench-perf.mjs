@@ -11,9 +11,11 @@
 //     installing Debian's povray with apt-get when it is missing;
 //  6. compares the images (native, wasm, wasm SIMD) and profiles the native CLI with perf;
 //  7. writes docs/performance.md (and target/bench-scenes/results.json).
-// Every figure is the median of --runs runs (default 3); the load average is recorded around each
-// group so noise from other jobs on the machine shows.
-// Usage: node scripts/bench-perf.mjs [--runs N] [--scenes a,b] [--no-build] [--no-profile] [--out FILE]
+// Every figure is the median of --runs rounds (default 3); in a round every contender renders
+// --frames frames in a row (default 3; after --warmup untimed frames in Chromium, default 2) and
+// counts its fastest, the usual defence of a timing against a noisy machine, applied to all alike.
+// The load average is recorded around each round so noise from other jobs on the machine shows.
+// Usage: node scripts/bench-perf.mjs [--runs N] [--frames N] [--warmup N] [--scenes a,b] [--no-build] [--no-profile] [--out FILE]
 //                                    [--wait-load L (default: cores; 0: never wait)] [--max-wait S] [--report-only]
 import { execFileSync, spawn, spawnSync } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
@@ -41,6 +43,8 @@ const flag = (name, fallback) => {
   return v;
 };
 const RUNS = Math.max(1, Number(flag("--runs", "3")));
+const FRAMES = Math.max(1, Number(flag("--frames", "3")));
+const WARMUP = Math.max(0, Number(flag("--warmup", "2")));
 const only = flag("--scenes", "");
 const outDoc = path.resolve(root, flag("--out", "docs/performance.md"));
 const noBuild = has("--no-build");
@@ -152,6 +156,11 @@ function povRun(s) {
   return { ms: Number(m[1]) * 1000, threads: Number(m[2]), cpu_ms: Number(m[3]) * 1000 };
 }
 
+/** The element of `xs` with the smallest `key`. */
+function fastest(xs, key) {
+  return xs.reduce((a, b) => (key(b) < key(a) ? b : a));
+}
+
 /** Waits (at most maxWait s) until the 1-minute load average is below `below`; returns the wait. */
 async function waitForQuiet(below, maxWait) {
   const t0 = Date.now();
@@ -198,17 +207,17 @@ try {
     const before = load();
     for (const s of scenes) {
       for (const threads of [1, cores]) {
-        const st = nativeRun(s, threads);
+        const st = fastest(Array.from({ length: FRAMES }, () => nativeRun(s, threads)), (x) => x.seconds);
         add(s.id, `native-${threads}`, { ms: st.seconds * 1000, rays: st.rays, acceleration: st.acceleration });
       }
-      if (povray) add(s.id, "pov", povRun(s));
+      if (povray) add(s.id, "pov", fastest(Array.from({ length: FRAMES }, () => povRun(s)), (x) => x.ms));
       for (const simd of ["plain", "simd"]) {
         for (const workers of [1, 2]) {
           const r = await page.evaluate((req) => window.rayTreeBench.run(req), {
             sceneJson: texts[s.id],
             workers,
-            runs: 1,
-            warmup: 1,
+            runs: FRAMES,
+            warmup: WARMUP,
             simd,
             image: workers === 2 && round === RUNS,
           });
@@ -217,7 +226,7 @@ try {
             const b64 = r.image.slice(r.image.indexOf(",") + 1);
             writeFileSync(path.join(sceneDir, `${s.id}.wasm-${simd}.png`), Buffer.from(b64, "base64"));
           }
-          const one = r.runs[0];
+          const one = fastest(r.runs, (x) => x.ms);
           add(s.id, `${simd}-${workers}`, { ms: one.ms, rays: one.rays, counts: one.counts, tiles: one.tiles, loadMs: r.loadMs });
         }
       }
@@ -340,6 +349,8 @@ if (!noProfile && spawnSync("perf", ["--version"]).status === 0) {
   cores,
   cpu: os.cpus()[0]?.model ?? "?",
   runs: RUNS,
+  frames: FRAMES,
+  warmup: WARMUP,
   scenes: scenes.map(({ id, title, width, height, maxDepth, minContribution }) => ({
     id,
     title,
@@ -380,7 +391,7 @@ const L = [];
 L.push("# Performance");
 L.push("");
 L.push(
-  `Measured by \`npm run bench:perf\` (scripts/bench-perf.mjs) on ${date} UTC, on a machine with **${cores_} cores_** (${results.cpu}), median of ${RUNS_} runs each; 512×512, no anti-aliasing, every scene with reflection and refraction on. Chromium: ${(wasm.userAgent ?? "").replace(/.*(Chrome\/[\d.]+).*/, "$1")} headless (Debian's), the app's own worker pool and tile plan (web/bench.html), after one warm-up frame. POV-Ray: ${povVersion || "not available"}, \`+Q9 -A +WT2\`, its own reported trace time, \`max_trace_level\` = max_depth + 1 and \`adc_bailout\` = min_contribution (\`raytree export-pov\`).${povNote ? ` ${povNote}` : ""}`,
+  `Measured by \`npm run bench:perf\` (scripts/bench-perf.mjs) on ${date} UTC, on a machine with **${cores_} cores** (${results.cpu}), median of ${RUNS_} rounds, each the fastest of ${results.frames ?? 1} frames in a row per contender; 512×512, no anti-aliasing, every scene with reflection and refraction on. Chromium: ${(wasm.userAgent ?? "").replace(/.*(Chrome\/[\d.]+).*/, "$1")} headless (Debian's), the app's own worker pool and tile plan (web/bench.html), after ${results.warmup ?? 1} warm-up frame(s) (V8 compiles wasm with its baseline compiler first and optimises hot functions while they run). POV-Ray: ${povVersion || "not available"}, \`+Q9 -A +WT2\`, its own reported trace time, \`max_trace_level\` = max_depth + 1 and \`adc_bailout\` = min_contribution (\`raytree export-pov\`).${povNote ? ` ${povNote}` : ""}`,
 );
 L.push("");
 L.push(

@@ -260,6 +260,7 @@ impl Bvh {
             return None;
         }
         let inv_dir = V3::ONE / ray.dir;
+        let mut shear = None;
         let mut best: Option<(Candidate, u32)> = None;
         let mut t_best = t_max;
         if Self::entry(&self.nodes[0], ray.origin, inv_dir, t_best) == Real::INFINITY {
@@ -276,7 +277,8 @@ impl Bvh {
                 let first = node.first as usize;
                 let last = first + node.count as usize;
                 for (k, shape) in self.shapes[first..last].iter().enumerate() {
-                    if let Some(h) = shape.candidate(ray, t_best, conservative) {
+                    if let Some(h) = shape.candidate_sheared(ray, &mut shear, t_best, conservative)
+                    {
                         t_best = h.t;
                         best = Some((h, self.order[first + k]));
                     }
@@ -322,6 +324,7 @@ impl Bvh {
             return false;
         }
         let inv_dir = V3::ONE / ray.dir;
+        let mut shear = None;
         let mut stack = [0u32; STACK];
         let mut sp = 0usize;
         let mut index = 0usize;
@@ -331,7 +334,10 @@ impl Bvh {
                 if node.count > 0 {
                     let first = node.first as usize;
                     for shape in &self.shapes[first..first + node.count as usize] {
-                        if shape.candidate(ray, t_max, conservative).is_some() {
+                        if shape
+                            .candidate_sheared(ray, &mut shear, t_max, conservative)
+                            .is_some()
+                        {
                             return true;
                         }
                     }

@@ -19,6 +19,9 @@ export interface BenchRequest {
   image?: boolean;
   /** Tiles each worker holds at once (as the app: 2). */
   inFlight?: number;
+  /** Draw each tile as it arrives, as the app does (default true); false times the tracing alone
+   *  (ignored when `image` is asked for). */
+  paint?: boolean;
 }
 
 export interface BenchRun {
@@ -51,13 +54,14 @@ function frame(
   width: number,
   height: number,
   ctx: CanvasRenderingContext2D,
+  paint: boolean,
 ) {
   return new Promise<RenderStats>((resolve, reject) => {
     pool.render(
       { sceneId, options: "{}", camera: null, tiles: balancedTiles(width, height, { workers: pool.size }) },
       {
         tile(t, rgba) {
-          ctx.putImageData(new ImageData(rgba as Uint8ClampedArray<ArrayBuffer>, t.w, t.h), t.x, t.y);
+          if (paint) ctx.putImageData(new ImageData(rgba as Uint8ClampedArray<ArrayBuffer>, t.w, t.h), t.x, t.y);
         },
         progress() {},
         done: resolve,
@@ -105,12 +109,13 @@ export async function run(req: BenchRequest = {}): Promise<BenchResult> {
       counts: s.counts,
       tiles: s.tiles,
     });
+    const paint = req.image === true || req.paint !== false;
     const warmup: BenchRun[] = [];
-    for (let i = 0; i < warmupRuns; i++) warmup.push(toRun(await frame(pool, 1, width, height, ctx)));
+    for (let i = 0; i < warmupRuns; i++) warmup.push(toRun(await frame(pool, 1, width, height, ctx, paint)));
     const timed: BenchRun[] = [];
     let build = pool.build;
     for (let i = 0; i < runs; i++) {
-      const s = await frame(pool, 1, width, height, ctx);
+      const s = await frame(pool, 1, width, height, ctx, paint);
       build = s.build;
       timed.push(toRun(s));
     }

@@ -95,6 +95,30 @@ impl Shape {
         }
     }
 
+    /// `candidate` for loops over many shapes: the ray's triangle `Shear` is made at the first
+    /// triangle and kept in `shear` (start with `None`) for the others.
+    #[inline(always)]
+    pub fn candidate_sheared(
+        &self,
+        ray: &Ray,
+        shear: &mut Option<triangle::Shear>,
+        t_max: Real,
+        conservative: bool,
+    ) -> Option<Candidate> {
+        match *self {
+            Shape::Sphere { center, radius } => {
+                sphere::candidate(ray, center, radius, t_max, conservative)
+            }
+            Shape::Plane { point, normal } => {
+                plane::candidate(ray, point, normal, t_max, conservative)
+            }
+            Shape::Triangle { ref p, .. } => {
+                let shear = shear.get_or_insert_with(|| triangle::Shear::new(ray.dir));
+                triangle::candidate_sheared(ray, shear, p, t_max, conservative)
+            }
+        }
+    }
+
     /// Makes the hit of a candidate this shape produced for `ray`.
     #[inline]
     pub fn finish(&self, ray: &Ray, c: &Candidate) -> Option<GeomHit> {

@@ -33,33 +33,78 @@ fn difference_of_products(a: Real, b: Real, c: Real, d: Real) -> Real {
     dop + err
 }
 
+/// The per-ray part of the watertight test: which axis the ray runs along most (it becomes z),
+/// and the shear that maps the direction to +z. The same for every triangle a ray is tested
+/// against, so the BVH makes it once per ray (three divisions saved per triangle test).
+#[derive(Debug, Clone, Copy)]
+pub struct Shear {
+    kx: usize,
+    ky: usize,
+    kz: usize,
+    sx: Real,
+    sy: Real,
+    sz: Real,
+}
+
+impl Shear {
+    #[inline]
+    pub fn new(dir: V3) -> Shear {
+        let d_abs = dir.abs();
+        // Largest component of the direction becomes z; NaN directions fall through to a reject
+        // in the test.
+        let kz = if d_abs.x > d_abs.y {
+            if d_abs.x > d_abs.z {
+                0
+            } else {
+                2
+            }
+        } else if d_abs.y > d_abs.z {
+            1
+        } else {
+            2
+        };
+        let kx = (kz + 1) % 3;
+        let ky = (kx + 1) % 3;
+        let d = permute(dir, kx, ky, kz);
+        Shear {
+            kx,
+            ky,
+            kz,
+            sx: -d.x / d.z,
+            sy: -d.y / d.z,
+            sz: 1.0 / d.z,
+        }
+    }
+}
+
 /// `conservative`: reject hits within t's rounding error of 0 (see `Shape::intersect_with`).
 /// The ray parameter and barycentrics; `finish` makes the hit (closest-hit loops call it once).
 #[inline(always)]
 pub fn candidate(ray: &Ray, p: &[V3; 3], t_max: Real, conservative: bool) -> Option<Candidate> {
-    let d_abs = ray.dir.abs();
-    // Largest component of the direction becomes z; NaN directions fall through to a reject below.
-    let kz = if d_abs.x > d_abs.y {
-        if d_abs.x > d_abs.z {
-            0
-        } else {
-            2
-        }
-    } else if d_abs.y > d_abs.z {
-        1
-    } else {
-        2
-    };
-    let kx = (kz + 1) % 3;
-    let ky = (kx + 1) % 3;
-    let d = permute(ray.dir, kx, ky, kz);
+    candidate_sheared(ray, &Shear::new(ray.dir), p, t_max, conservative)
+}
+
+/// `candidate` with the ray's `Shear` made by the caller (`Shear::new(ray.dir)`).
+#[inline(always)]
+pub fn candidate_sheared(
+    ray: &Ray,
+    shear: &Shear,
+    p: &[V3; 3],
+    t_max: Real,
+    conservative: bool,
+) -> Option<Candidate> {
+    let Shear {
+        kx,
+        ky,
+        kz,
+        sx,
+        sy,
+        sz,
+    } = *shear;
     let mut p0t = permute(p[0] - ray.origin, kx, ky, kz);
     let mut p1t = permute(p[1] - ray.origin, kx, ky, kz);
     let mut p2t = permute(p[2] - ray.origin, kx, ky, kz);
 
-    let sx = -d.x / d.z;
-    let sy = -d.y / d.z;
-    let sz = 1.0 / d.z;
     p0t.x += sx * p0t.z;
     p0t.y += sy * p0t.z;
     p1t.x += sx * p1t.z;
