@@ -5,7 +5,7 @@
 use std::mem::MaybeUninit;
 
 use crate::geometry::{Candidate, Prim, Ray, Shape};
-use crate::real::{gamma, max_elem, max_r, min_elem, min_r, vmax, vmin, Real, V3};
+use crate::real::{self, gamma, BoxV, Real, V3};
 
 /// Primitives per leaf at most; and the bin count of the SAH sweep.
 const MAX_LEAF: usize = 4;
@@ -50,8 +50,8 @@ impl Aabb {
 /// interior node whose left child is the next node and whose right child is `first`.
 #[derive(Debug, Clone, Copy)]
 pub struct Node {
-    min: V3,
-    max: V3,
+    min: BoxV,
+    max: BoxV,
     first: u32,
     count: u16,
     axis: u16,
@@ -132,8 +132,8 @@ impl Bvh {
         }
         let index = self.nodes.len();
         self.nodes.push(Node {
-            min: b.min,
-            max: b.max,
+            min: BoxV::from(b.min),
+            max: BoxV::from(b.max),
             first: 0,
             count: 0,
             axis: 0,
@@ -236,17 +236,61 @@ impl Bvh {
     /// runs parallel to) can only widen the interval, never cull; callers reject non-finite rays.
     /// Returns the entry distance (≥ 0), or +∞ for a miss.
     #[inline(always)]
-    fn entry(node: &Node, origin: V3, inv_dir: V3, t_max: Real) -> Real {
-        let t0 = (node.min - origin) * inv_dir;
-        let t1 = (node.max - origin) * inv_dir;
-        let near = vmin(t0, t1);
-        let far = vmax(t0, t1) * (1.0 + 2.0 * gamma(3));
-        let t_near = max_r(max_elem(near), 0.0);
-        let t_far = min_r(min_elem(far), t_max);
+    fn entry_scalar(node: &Node, origin: V3, inv_dir: V3, t_max: Real) -> Real {
+        let t0 = (V3::from(node.min) - origin) * inv_dir;
+        let t1 = (V3::from(node.max) - origin) * inv_dir;
+        let near = real::vmin(t0, t1);
+        let far = real::vmax(t0, t1) * (1.0 + 2.0 * gamma(3));
+        let t_near = real::max_r(real::max_elem(near), 0.0);
+        let t_far = real::min_r(real::min_elem(far), t_max);
         if t_near <= t_far {
             t_near
         } else {
             Real::INFINITY
+        }
+    }
+
+    /// `entry_scalar` on v128 lanes (the simd128 build): the same operations and, for a finite
+    /// `inv_dir`, the same result. glam's `pmin`/`pmax` keep the first operand on NaN, which
+    /// could cull a 0·∞ slab, so rays with an infinite `inv_dir` component (a zero direction
+    /// component) take `entry_scalar` instead; with a finite one no slab distance is NaN.
+    #[inline(always)]
+    #[cfg(all(
+        target_arch = "wasm32",
+        target_feature = "simd128",
+        not(feature = "f64")
+    ))]
+    fn entry_lanes(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
+        let t0 = (node.min - origin) * inv_dir;
+        let t1 = (node.max - origin) * inv_dir;
+        let near = t0.min(t1);
+        let far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
+        let t_near = real::max_r(near.max_element(), 0.0);
+        let t_far = real::min_r(far.min_element(), t_max);
+        if t_near <= t_far {
+            t_near
+        } else {
+            Real::INFINITY
+        }
+    }
+
+    #[inline(always)]
+    #[cfg(not(all(
+        target_arch = "wasm32",
+        target_feature = "simd128",
+        not(feature = "f64")
+    )))]
+    fn entry_lanes(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
+        Self::entry_scalar(node, origin, inv_dir, t_max)
+    }
+
+    /// `entry_lanes` when `LANES` (only for a finite `inv_dir`), else `entry_scalar`.
+    #[inline(always)]
+    fn entry<const LANES: bool>(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
+        if LANES {
+            Self::entry_lanes(node, origin, inv_dir, t_max)
+        } else {
+            Self::entry_scalar(node, V3::from(origin), V3::from(inv_dir), t_max)
         }
     }
 
@@ -260,10 +304,27 @@ impl Bvh {
             return None;
         }
         let inv_dir = V3::ONE / ray.dir;
+        if inv_dir.is_finite() {
+            self.closest_with::<true>(ray, inv_dir, t_max, conservative)
+        } else {
+            self.closest_with::<false>(ray, inv_dir, t_max, conservative)
+        }
+    }
+
+    #[inline(always)]
+    fn closest_with<const LANES: bool>(
+        &self,
+        ray: &Ray,
+        inv_dir: V3,
+        t_max: Real,
+        conservative: bool,
+    ) -> Option<(Candidate, u32)> {
+        let inv_dir = BoxV::from(inv_dir);
+        let origin = BoxV::from(ray.origin);
         let mut shear = None;
         let mut best: Option<(Candidate, u32)> = None;
         let mut t_best = t_max;
-        if Self::entry(&self.nodes[0], ray.origin, inv_dir, t_best) == Real::INFINITY {
+        if Self::entry::<LANES>(&self.nodes[0], origin, inv_dir, t_best) == Real::INFINITY {
             return None;
         }
         // Not zero-filled: 512 bytes per ray cost a `memset` call (2 % of a frame). Entries below
@@ -285,8 +346,8 @@ impl Bvh {
                 }
             } else {
                 let (a, b) = (index + 1, node.first as usize);
-                let ta = Self::entry(&self.nodes[a], ray.origin, inv_dir, t_best);
-                let tb = Self::entry(&self.nodes[b], ray.origin, inv_dir, t_best);
+                let ta = Self::entry::<LANES>(&self.nodes[a], origin, inv_dir, t_best);
+                let tb = Self::entry::<LANES>(&self.nodes[b], origin, inv_dir, t_best);
                 let (near, t_near, far, t_far) = if ta <= tb {
                     (a, ta, b, tb)
                 } else {
@@ -324,13 +385,30 @@ impl Bvh {
             return false;
         }
         let inv_dir = V3::ONE / ray.dir;
+        if inv_dir.is_finite() {
+            self.any_hit_with::<true>(ray, inv_dir, t_max, conservative)
+        } else {
+            self.any_hit_with::<false>(ray, inv_dir, t_max, conservative)
+        }
+    }
+
+    #[inline(always)]
+    fn any_hit_with<const LANES: bool>(
+        &self,
+        ray: &Ray,
+        inv_dir: V3,
+        t_max: Real,
+        conservative: bool,
+    ) -> bool {
+        let inv_dir = BoxV::from(inv_dir);
+        let origin = BoxV::from(ray.origin);
         let mut shear = None;
         let mut stack = [0u32; STACK];
         let mut sp = 0usize;
         let mut index = 0usize;
         loop {
             let node = &self.nodes[index];
-            if Self::entry(node, ray.origin, inv_dir, t_max) != Real::INFINITY {
+            if Self::entry::<LANES>(node, origin, inv_dir, t_max) != Real::INFINITY {
                 if node.count > 0 {
                     let first = node.first as usize;
                     for shape in &self.shapes[first..first + node.count as usize] {

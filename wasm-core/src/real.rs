@@ -16,6 +16,22 @@ mod imp {
 }
 pub use imp::{Real, V3};
 
+/// The vector type of the BVH's boxes and slab test: glam's 16-byte `Vec3A` in the wasm build
+/// with simd128 (each step of the test one v128 operation), `V3` elsewhere (natively the scalar
+/// code measured as fast, and its boxes are smaller).
+#[cfg(all(
+    target_arch = "wasm32",
+    target_feature = "simd128",
+    not(feature = "f64")
+))]
+pub type BoxV = glam::Vec3A;
+#[cfg(not(all(
+    target_arch = "wasm32",
+    target_feature = "simd128",
+    not(feature = "f64")
+)))]
+pub type BoxV = V3;
+
 /// World coordinates as read from the scene file (always f64, before re-centring on the camera).
 pub type WorldV3 = glam::DVec3;
 
