@@ -12,7 +12,7 @@
 //  6. compares the images (native, wasm, wasm SIMD) and profiles the native CLI with perf;
 //  7. writes docs/performance.md (and target/bench-scenes/results.json).
 // Every figure is the median of --runs rounds (default 3); in a round every contender renders
-// --frames frames in a row (default 3; after --warmup untimed frames in Chromium, default 2) and
+// --frames frames in a row (default 3; after --warmup untimed frames in Chromium, default 3) and
 // counts its fastest, the usual defence of a timing against a noisy machine, applied to all alike.
 // The load average is recorded around each round so noise from other jobs on the machine shows.
 // Usage: node scripts/bench-perf.mjs [--runs N] [--frames N] [--warmup N] [--scenes a,b] [--no-build] [--no-profile] [--out FILE]
@@ -44,7 +44,7 @@ const flag = (name, fallback) => {
 };
 const RUNS = Math.max(1, Number(flag("--runs", "3")));
 const FRAMES = Math.max(1, Number(flag("--frames", "3")));
-const WARMUP = Math.max(0, Number(flag("--warmup", "2")));
+const WARMUP = Math.max(0, Number(flag("--warmup", "3")));
 const only = flag("--scenes", "");
 const outDoc = path.resolve(root, flag("--out", "docs/performance.md"));
 const noBuild = has("--no-build");
