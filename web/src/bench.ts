@@ -61,7 +61,8 @@ function frame(
       { sceneId, options: "{}", camera: null, tiles: balancedTiles(width, height, { workers: pool.size }) },
       {
         tile(t, rgba) {
-          if (paint) ctx.putImageData(new ImageData(rgba as Uint8ClampedArray<ArrayBuffer>, t.w, t.h), t.x, t.y);
+          if (paint)
+            ctx.putImageData(new ImageData(rgba as Uint8ClampedArray<ArrayBuffer>, t.w, t.h), t.x, t.y);
         },
         progress() {},
         done: resolve,
