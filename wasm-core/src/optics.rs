@@ -74,9 +74,12 @@ fn snell_excess(beta: Real, cos_in: Real) -> f64 {
     let b = beta as f64;
     let c = cos_in as f64;
     let b2 = b * b;
-    let b2_lo = product_error(b, b, b2);
     let c2 = c * c;
-    let c2_lo = product_error(c, c, c2);
+    // f32 inputs have 24-bit significands, so their f64 squares are exact: no residual to find.
+    #[cfg(not(feature = "f64"))]
+    let (b2_lo, c2_lo) = (0.0, 0.0);
+    #[cfg(feature = "f64")]
+    let (b2_lo, c2_lo) = (product_error(b, b, b2), product_error(c, c, c2));
     let s = 1.0 - c2;
     let s_lo = (-c2 - (s - 1.0)) - c2_lo;
     let p = b2 * s;
