@@ -227,7 +227,14 @@ try {
             writeFileSync(path.join(sceneDir, `${s.id}.wasm-${simd}.png`), Buffer.from(b64, "base64"));
           }
           const one = fastest(r.runs, (x) => x.ms);
-          add(s.id, `${simd}-${workers}`, { ms: one.ms, rays: one.rays, counts: one.counts, tiles: one.tiles, loadMs: r.loadMs });
+          add(s.id, `${simd}-${workers}`, {
+            ms: one.ms,
+            busyMs: one.busyMs,
+            rays: one.rays,
+            counts: one.counts,
+            tiles: one.tiles,
+            loadMs: r.loadMs,
+          });
         }
       }
       const line = Object.entries(samples[s.id])
@@ -475,6 +482,30 @@ L.push(
     ".",
 );
 L.push("");
+// How much of each frame the workers spent in render_tile (their own clocks): the rest is messages,
+// waiting for the next tile and the end of the frame. A 2-worker frame slower than half the
+// 1-worker frame with the workers still busy throughout means the tiles themselves ran slower.
+const busyShare = (run) =>
+  run?.busyMs?.length ? run.busyMs.reduce((a, b) => a + b, 0) / (run.busyMs.length * run.ms) : Number.NaN;
+const busyOf = (id, key) => median((w(id, key)?.runs ?? []).map(busyShare).filter((x) => Number.isFinite(x)));
+const tracingMs = (id, key) =>
+  median((w(id, key)?.runs ?? []).filter((x) => x.busyMs?.length).map((x) => Math.max(...x.busyMs)));
+if (scenes.some((s) => Number.isFinite(busyOf(s.id, "simd-2")))) {
+  L.push(
+    "Workers' time in `render_tile` (SIMD build, median of the rounds): share of the frame each worker was tracing, and the busiest worker's tracing ms.",
+  );
+  L.push("");
+  L.push("| scene | 1 worker: busy | tracing ms | 2 workers: busy | busiest worker's tracing ms | tracing ms, 1 worker / 2 workers |");
+  L.push("|---|---:|---:|---:|---:|---:|");
+  for (const s of scenes) {
+    const t1 = tracingMs(s.id, "simd-1");
+    const t2 = tracingMs(s.id, "simd-2");
+    L.push(
+      `| ${s.title} | ${pct(busyOf(s.id, "simd-1"))} | ${f0(t1)} | ${pct(busyOf(s.id, "simd-2"))} | ${f0(t2)} | ${(t1 / t2).toFixed(2)}× |`,
+    );
+  }
+  L.push("");
+}
 L.push("## Rays per second by kind (native, 1 thread; the wasm builds cast the same rays)");
 L.push("");
 L.push("| scene | primary | reflected | transmitted | shadow | total | Mrays/s native 1 thr | Mrays/s wasm SIMD 1 w | Mrays/s wasm SIMD 2 w |");

@@ -26,6 +26,8 @@ export interface BenchRequest {
 
 export interface BenchRun {
   ms: number;
+  /** Per worker, the milliseconds it spent in `render_tile` (the rest of `ms` is waiting). */
+  busyMs: number[];
   rays: number;
   counts: [number, number, number, number];
   tiles: number;
@@ -106,6 +108,7 @@ export async function run(req: BenchRequest = {}): Promise<BenchResult> {
     const ctx = canvas.getContext("2d") as CanvasRenderingContext2D;
     const toRun = (s: RenderStats): BenchRun => ({
       ms: s.ms,
+      busyMs: s.busyMs,
       rays: s.rays,
       counts: s.counts,
       tiles: s.tiles,

@@ -17,6 +17,8 @@ export interface RenderStats {
   counts: [number, number, number, number];
   tiles: number;
   workers: number;
+  /** Per worker, the milliseconds it spent tracing this frame's tiles (its own clock). */
+  busyMs: number[];
   /** The wasm build the workers run: "simd", "plain", "mixed" or "unknown" (not reported yet). */
   build: string;
 }
@@ -48,6 +50,7 @@ export class RenderPool {
   private listener: RenderListener | null = null;
   private startedAt = 0;
   private counts: [number, number, number, number] = [0, 0, 0, 0];
+  private busyMs: number[] = [];
   private readonly pending = new Map<number, Pending>();
   private readonly loads = new Map<
     number,
@@ -108,6 +111,7 @@ export class RenderPool {
     this.listener = listener;
     this.startedAt = this.now();
     this.counts = [0, 0, 0, 0];
+    this.busyMs = this.slots.map(() => 0);
     listener.progress(0, job.tiles.length);
     if (job.tiles.length === 0) {
       this.finish();
@@ -193,6 +197,7 @@ export class RenderPool {
       counts: [...counts],
       tiles: job.tiles.length,
       workers: this.slots.length,
+      busyMs: [...this.busyMs],
       build: this.build,
     });
   }
@@ -242,6 +247,7 @@ export class RenderPool {
               this.counts[2] + msg.counts[2],
               this.counts[3] + msg.counts[3],
             ];
+            this.busyMs[index] = (this.busyMs[index] ?? 0) + msg.ms;
             const listener = this.listener;
             listener?.tile(msg.tile, new Uint8ClampedArray(msg.rgba));
             const p = this.scheduler.progress;

@@ -144,7 +144,14 @@ describe("RenderPool", () => {
     workers[0]?.finishTile([16, 0, 0, 0]);
     expect(log.tiles.length).toBe(3);
     expect(log.done.length).toBe(1);
-    expect(log.done[0]).toMatchObject({ ms: 25, rays: 54, counts: [48, 2, 1, 3], tiles: 3, workers: 2 });
+    expect(log.done[0]).toMatchObject({
+      ms: 25,
+      rays: 54,
+      counts: [48, 2, 1, 3],
+      tiles: 3,
+      workers: 2,
+      busyMs: [2, 1],
+    });
     expect(log.progress.at(-1)).toEqual([3, 3]);
   });
 
