@@ -450,6 +450,15 @@ for (const s of scenes) {
     `| 2 workers / 1 worker throughput (SIMD) | ${s.title} | **${f2(rp)}×** | ${f2(r)}× | ${f2(rb)}× | ≥ 1.8× | ${ok(rp, 1.8)} |`,
   );
 }
+// The same machine's ceiling for two threads, measured without a browser: the native CLI.
+for (const s of scenes) {
+  const one = native[s.id]?.[1];
+  const all = native[s.id]?.[cores_];
+  if (!one || !all || cores_ < 2) continue;
+  L.push(
+    `| for comparison: native ${cores_} threads / 1 thread (no goal) | ${s.title} | ${f2(paired(one.all_ms, all.all_ms))}× | ${f2(one.ms / all.ms)}× | ${f2(one.best_ms / all.best_ms)}× | — | |`,
+  );
+}
 L.push("");
 L.push(
   "Load average (1, 5, 15 min) before → after each round: " +
