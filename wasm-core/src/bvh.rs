@@ -230,19 +230,30 @@ impl Bvh {
         Some(mid)
     }
 
-    /// Slab test against the node's box, widened by 2γ(3) so a hit on the box boundary is never
-    /// lost to rounding (pbrt-v4). Written with compare-and-select `min_r`/`max_r` (wasm has no
-    /// minNum instruction). A NaN slab distance (0·∞: the origin on a slab plane of an axis the ray
-    /// runs parallel to) can only widen the interval, never cull; callers reject non-finite rays.
-    /// Returns the entry distance (≥ 0), or +∞ for a miss.
+    /// `entry_fast` for a ray with a zero direction component (an infinite `inv_dir`
+    /// component). On that axis the ray never crosses a slab plane; when its origin lies exactly
+    /// on one, `0·∞` makes a slab distance NaN, and the axis must then not restrict the interval
+    /// (the ray runs inside the box's face plane and can touch what lies on it). A plain
+    /// min/max would take the other plane's ±∞ for both ends and cull the box.
     #[inline(always)]
-    fn entry_scalar(node: &Node, origin: V3, inv_dir: V3, t_max: Real) -> Real {
+    fn entry_careful(node: &Node, origin: V3, inv_dir: V3, t_max: Real) -> Real {
         let t0 = (V3::from(node.min) - origin) * inv_dir;
         let t1 = (V3::from(node.max) - origin) * inv_dir;
-        let near = real::vmin(t0, t1);
-        let far = real::vmax(t0, t1) * (1.0 + 2.0 * gamma(3));
-        let t_near = real::max_r(real::max_elem(near), 0.0);
-        let t_far = real::min_r(real::min_elem(far), t_max);
+        let mut t_near: Real = 0.0;
+        let mut t_far = t_max;
+        for i in 0..3 {
+            let (a, b) = (t0[i], t1[i]);
+            // Both comparisons fail only on NaN: then the axis leaves the interval as it is.
+            let (lo, hi) = if a <= b {
+                (a, b)
+            } else if b < a {
+                (b, a)
+            } else {
+                continue;
+            };
+            t_near = real::max_r(lo, t_near);
+            t_far = real::min_r(hi * (1.0 + 2.0 * gamma(3)), t_far);
+        }
         if t_near <= t_far {
             t_near
         } else {
@@ -250,17 +261,15 @@ impl Bvh {
         }
     }
 
-    /// `entry_scalar` on v128 lanes (the simd128 build): the same operations and, for a finite
-    /// `inv_dir`, the same result. glam's `pmin`/`pmax` keep the first operand on NaN, which
-    /// could cull a 0·∞ slab, so rays with an infinite `inv_dir` component (a zero direction
-    /// component) take `entry_scalar` instead; with a finite one no slab distance is NaN.
+    /// `entry_fast` on v128 lanes (the simd128 build; elsewhere the scalar form below): the same operations and, for a finite
+    /// `inv_dir` (the only case it is used for), the same result.
     #[inline(always)]
     #[cfg(all(
         target_arch = "wasm32",
         target_feature = "simd128",
         not(feature = "f64")
     ))]
-    fn entry_lanes(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
+    fn entry_fast(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
         let t0 = (node.min - origin) * inv_dir;
         let t1 = (node.max - origin) * inv_dir;
         let near = t0.min(t1);
@@ -274,23 +283,37 @@ impl Bvh {
         }
     }
 
+    /// Slab test against the node's box, widened by 2γ(3) so a hit on the box boundary is never
+    /// lost to rounding (pbrt-v4), for a ray whose `inv_dir` is finite (so no slab distance is
+    /// NaN). Compare-and-select `min_r`/`max_r`: wasm has no minNum instruction. Returns the
+    /// entry distance (≥ 0), or +∞ for a miss.
     #[inline(always)]
     #[cfg(not(all(
         target_arch = "wasm32",
         target_feature = "simd128",
         not(feature = "f64")
     )))]
-    fn entry_lanes(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
-        Self::entry_scalar(node, origin, inv_dir, t_max)
+    fn entry_fast(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
+        let t0 = (V3::from(node.min) - origin) * inv_dir;
+        let t1 = (V3::from(node.max) - origin) * inv_dir;
+        let near = real::vmin(t0, t1);
+        let far = real::vmax(t0, t1) * (1.0 + 2.0 * gamma(3));
+        let t_near = real::max_r(real::max_elem(near), 0.0);
+        let t_far = real::min_r(real::min_elem(far), t_max);
+        if t_near <= t_far {
+            t_near
+        } else {
+            Real::INFINITY
+        }
     }
 
-    /// `entry_lanes` when `LANES` (only for a finite `inv_dir`), else `entry_scalar`.
+    /// `entry_fast` when `FINITE` (`inv_dir` has no infinite component), else `entry_careful`.
     #[inline(always)]
-    fn entry<const LANES: bool>(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
-        if LANES {
-            Self::entry_lanes(node, origin, inv_dir, t_max)
+    fn entry<const FINITE: bool>(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
+        if FINITE {
+            Self::entry_fast(node, origin, inv_dir, t_max)
         } else {
-            Self::entry_scalar(node, V3::from(origin), V3::from(inv_dir), t_max)
+            Self::entry_careful(node, V3::from(origin), V3::from(inv_dir), t_max)
         }
     }
 
@@ -312,7 +335,7 @@ impl Bvh {
     }
 
     #[inline(always)]
-    fn closest_with<const LANES: bool>(
+    fn closest_with<const FINITE: bool>(
         &self,
         ray: &Ray,
         inv_dir: V3,
@@ -324,7 +347,7 @@ impl Bvh {
         let mut shear = None;
         let mut best: Option<(Candidate, u32)> = None;
         let mut t_best = t_max;
-        if Self::entry::<LANES>(&self.nodes[0], origin, inv_dir, t_best) == Real::INFINITY {
+        if Self::entry::<FINITE>(&self.nodes[0], origin, inv_dir, t_best) == Real::INFINITY {
             return None;
         }
         // Not zero-filled: 512 bytes per ray cost a `memset` call (2 % of a frame). Entries below
@@ -346,8 +369,8 @@ impl Bvh {
                 }
             } else {
                 let (a, b) = (index + 1, node.first as usize);
-                let ta = Self::entry::<LANES>(&self.nodes[a], origin, inv_dir, t_best);
-                let tb = Self::entry::<LANES>(&self.nodes[b], origin, inv_dir, t_best);
+                let ta = Self::entry::<FINITE>(&self.nodes[a], origin, inv_dir, t_best);
+                let tb = Self::entry::<FINITE>(&self.nodes[b], origin, inv_dir, t_best);
                 let (near, t_near, far, t_far) = if ta <= tb {
                     (a, ta, b, tb)
                 } else {
@@ -393,7 +416,7 @@ impl Bvh {
     }
 
     #[inline(always)]
-    fn any_hit_with<const LANES: bool>(
+    fn any_hit_with<const FINITE: bool>(
         &self,
         ray: &Ray,
         inv_dir: V3,
@@ -408,7 +431,7 @@ impl Bvh {
         let mut index = 0usize;
         loop {
             let node = &self.nodes[index];
-            if Self::entry::<LANES>(node, origin, inv_dir, t_max) != Real::INFINITY {
+            if Self::entry::<FINITE>(node, origin, inv_dir, t_max) != Real::INFINITY {
                 if node.count > 0 {
                     let first = node.first as usize;
                     for shape in &self.shapes[first..first + node.count as usize] {
@@ -506,5 +529,74 @@ mod tests {
             hits += a.is_some() as usize;
         }
         assert!(hits > 2_000, "too few hits ({hits}) to test anything");
+    }
+
+    /// Rays with exact zero direction components (infinite `1/d`) whose origins lie exactly on
+    /// box planes (vertex and sphere-bound coordinates): the slab test's 0·∞ case must not cull.
+    #[test]
+    fn bvh_agrees_with_brute_force_on_axis_parallel_rays_on_box_planes() {
+        use crate::geometry::Shape;
+        let mut scene = load(&scene_json()).unwrap().scene;
+        let with_bvh = scene.clone();
+        scene.bvh = None;
+        scene.loose = (0..scene.prims.len() as u32).collect();
+        // Coordinates of box planes: every vertex coordinate and sphere bound.
+        let mut planes: Vec<V3> = Vec::new();
+        for p in &scene.prims {
+            match p.shape {
+                Shape::Triangle { p, .. } => planes.extend(p),
+                Shape::Sphere { center, radius } => {
+                    planes.push(center - V3::splat(radius));
+                    planes.push(center + V3::splat(radius));
+                }
+                Shape::Plane { .. } => {}
+            }
+        }
+        let dirs = [
+            V3::X,
+            -V3::X,
+            V3::Y,
+            -V3::Y,
+            V3::Z,
+            -V3::Z,
+            V3::new(1.0, 1.0, 0.0).normalize(),
+            V3::new(0.0, -1.0, 1.0).normalize(),
+            V3::new(1.0, 0.0, -1.0).normalize(),
+        ];
+        let mut hits = 0;
+        for (i, v) in planes.iter().enumerate().step_by(7) {
+            for (k, &dir) in dirs.iter().enumerate() {
+                // Start well outside along the ray so it crosses the geometry, keeping the plane
+                // coordinate(s) of the zero direction components exact.
+                let origin = *v - dir * 10.0;
+                let origin = V3::new(
+                    if dir.x == 0.0 { v.x } else { origin.x },
+                    if dir.y == 0.0 { v.y } else { origin.y },
+                    if dir.z == 0.0 { v.z } else { origin.z },
+                );
+                let ray = Ray { origin, dir };
+                let a = scene.closest_hit(&ray, Real::INFINITY);
+                let b = with_bvh.closest_hit(&ray, Real::INFINITY);
+                // Through a shared vertex several triangles are hit at the same point
+                // (watertight), each t rounded its own way: which one is reported may differ,
+                // by an ulp or two of t; that a hit is found may not.
+                match (a, b) {
+                    (Some((ha, _)), Some((hb, _))) => {
+                        assert!(
+                            (ha.t - hb.t).abs() <= 4.0 * Real::EPSILON * ha.t,
+                            "ray {ray:?}: {a:?} vs {b:?}"
+                        )
+                    }
+                    (a, b) => assert_eq!(a.is_some(), b.is_some(), "ray {i}/{k} {ray:?}"),
+                }
+                assert_eq!(
+                    scene.any_hit(&ray, 30.0),
+                    with_bvh.any_hit(&ray, 30.0),
+                    "ray {ray:?}"
+                );
+                hits += a.is_some() as usize;
+            }
+        }
+        assert!(hits > 100, "too few hits ({hits}) to test anything");
     }
 }

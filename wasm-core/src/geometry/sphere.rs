@@ -97,3 +97,63 @@ pub fn finish(ray: &Ray, center: V3, radius: Real, t: Real) -> Option<GeomHit> {
         front_normal: normal,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The root-free bound must only ever skip the exact bound where the exact one agrees: the
+    /// candidate must equal one that always computes `t_err` exactly.
+    #[test]
+    fn the_quick_bound_decides_as_the_exact_one() {
+        fn reference(ray: &Ray, center: V3, radius: Real) -> Option<Real> {
+            let d = ray.dir;
+            let f = ray.origin - center;
+            let a = d.dot(d);
+            let b_half = -f.dot(d);
+            let perp = f + (b_half / a) * d;
+            let r2 = radius * radius;
+            let disc = r2 - perp.dot(perp);
+            if !(disc >= 0.0) {
+                return None;
+            }
+            let c = f.dot(f) - r2;
+            let q = b_half + (a * disc).sqrt().copysign(b_half);
+            let (mut t0, mut t1) = (c / q, q / a);
+            if t0 > t1 {
+                std::mem::swap(&mut t0, &mut t1);
+            }
+            let t_err = gamma(8) * (f.length() + radius) / a.sqrt();
+            [t0, t1].into_iter().find(|&t| t > t_err)
+        }
+        let mut state = 0x2545F4914F6CDD1Du64;
+        let mut rnd = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut hits, mut near_zero) = (0, 0);
+        for i in 0..200_000 {
+            let center = V3::new(rnd() as Real, rnd() as Real, rnd() as Real) * 3.0;
+            let radius = (0.05 + rnd().abs() * 2.0) as Real;
+            let dir = V3::new(rnd() as Real, rnd() as Real, rnd() as Real).normalize();
+            // Half the rays start on the sphere (as spawned rays do), half anywhere.
+            let origin = if i % 2 == 0 {
+                center + V3::new(rnd() as Real, rnd() as Real, rnd() as Real).normalize() * radius
+            } else {
+                V3::new(rnd() as Real, rnd() as Real, rnd() as Real) * 4.0
+            };
+            let ray = Ray { origin, dir };
+            let got = candidate(&ray, center, radius, Real::INFINITY, true).map(|c| c.t);
+            let want = reference(&ray, center, radius);
+            assert_eq!(got, want, "ray {ray:?}, sphere {center:?} r {radius}");
+            hits += got.is_some() as usize;
+            near_zero += (i % 2 == 0 && got.is_some()) as usize;
+        }
+        assert!(
+            hits > 50_000 && near_zero > 20_000,
+            "{hits} hits, {near_zero} from the surface"
+        );
+    }
+}
