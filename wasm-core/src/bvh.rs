@@ -501,13 +501,8 @@ mod tests {
         let with_bvh = scene.clone();
         scene.bvh = None;
         scene.loose = (0..scene.prims.len() as u32).collect();
-        let mut state = 0x9E3779B97F4A7C15u64;
-        let mut rnd = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = crate::test_rng::Rng::new(0x9E3779B97F4A7C15u64);
+        let mut rnd = || rng.signed();
         let mut hits = 0;
         for _ in 0..20_000 {
             let o =

@@ -20,6 +20,8 @@ pub mod scene;
 pub mod self_hit;
 pub mod session;
 pub mod stats;
+#[cfg(test)]
+mod test_rng;
 pub mod tracer;
 pub mod tree;
 

@@ -126,13 +126,8 @@ mod tests {
             let t_err = gamma(8) * (f.length() + radius) / a.sqrt();
             [t0, t1].into_iter().find(|&t| t > t_err)
         }
-        let mut state = 0x2545F4914F6CDD1Du64;
-        let mut rnd = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = crate::test_rng::Rng::new(0x2545F4914F6CDD1Du64);
+        let mut rnd = || rng.signed();
         let (mut hits, mut near_zero) = (0, 0);
         for i in 0..200_000 {
             let center = V3::new(rnd() as Real, rnd() as Real, rnd() as Real) * 3.0;
