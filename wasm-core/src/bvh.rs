@@ -54,7 +54,6 @@ pub struct Node {
     max: BoxV,
     first: u32,
     count: u16,
-    axis: u16,
 }
 
 #[derive(Debug, Clone)]
@@ -136,7 +135,6 @@ impl Bvh {
             max: BoxV::from(b.max),
             first: 0,
             count: 0,
-            axis: 0,
         });
         let n = hi - lo;
         let extent = cb.max - cb.min;
@@ -170,7 +168,6 @@ impl Bvh {
                 self.build_range(items, lo, mid, depth + 1);
                 let right = self.build_range(items, mid, hi, depth + 1);
                 self.nodes[index].first = right as u32;
-                self.nodes[index].axis = axis as u16;
             }
         }
         index

@@ -216,7 +216,7 @@ impl<'a> Tracer<'a> {
                         let r = 2.0 * n_dot_l * n - l;
                         let r_dot_v = max_r(r.dot(v), 0.0);
                         // max(0, R·V)^shininess is 0 when R·V ≤ 0, except 0^0 = 1: skip only the
-                        // powf that cannot contribute.
+                        // power that cannot contribute.
                         if r_dot_v > 0.0 || m.shininess == 0.0 {
                             terms.specular +=
                                 m.specular * light.color * specular_power(r_dot_v, m.shininess);

@@ -84,15 +84,7 @@ impl Shape {
     /// The nearest `t` in `(0, t_max)` (conservatively tested or not), without making the hit.
     #[inline]
     pub fn candidate(&self, ray: &Ray, t_max: Real, conservative: bool) -> Option<Candidate> {
-        match *self {
-            Shape::Sphere { center, radius } => {
-                sphere::candidate(ray, center, radius, t_max, conservative)
-            }
-            Shape::Plane { point, normal } => {
-                plane::candidate(ray, point, normal, t_max, conservative)
-            }
-            Shape::Triangle { ref p, .. } => triangle::candidate(ray, p, t_max, conservative),
-        }
+        self.candidate_sheared(ray, &mut None, t_max, conservative)
     }
 
     /// `candidate` for loops over many shapes: the ray's triangle `Shear` is made at the first

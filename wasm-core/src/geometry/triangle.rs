@@ -79,12 +79,7 @@ impl Shear {
 
 /// `conservative`: reject hits within t's rounding error of 0 (see `Shape::intersect_with`).
 /// The ray parameter and barycentrics; `finish` makes the hit (closest-hit loops call it once).
-#[inline(always)]
-pub fn candidate(ray: &Ray, p: &[V3; 3], t_max: Real, conservative: bool) -> Option<Candidate> {
-    candidate_sheared(ray, &Shear::new(ray.dir), p, t_max, conservative)
-}
-
-/// `candidate` with the ray's `Shear` made by the caller (`Shear::new(ray.dir)`).
+/// `shear` is `Shear::new(ray.dir)`, made by the caller once per ray.
 #[inline(always)]
 pub fn candidate_sheared(
     ray: &Ray,
