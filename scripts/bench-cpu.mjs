@@ -32,8 +32,7 @@ for (const c of checkouts) {
   c.mods = {};
   for (const b of builds) {
     const dir = path.join(c.dir, "web", "src", b);
-    // A query string makes Node load two checkouts' identically named modules separately.
-    const mod = await import(`${pathToFileURL(path.join(dir, "raytree_wasm.js"))}?${c.name}`);
+    const mod = await import(pathToFileURL(path.join(dir, "raytree_wasm.js")).href);
     mod.initSync({ module: readFileSync(path.join(dir, "raytree_wasm_bg.wasm")) });
     c.mods[b] = mod;
   }
