@@ -107,12 +107,7 @@ impl<'a> Tracer<'a> {
         let m = &scene.materials[object.material as usize];
         let d = ray.dir;
         // The lecture's two rules at every hit: the normal toward the ray's start, and `entering`.
-        let entering = d.dot(hit.front_normal) < 0.0;
-        let n = if entering {
-            hit.front_normal
-        } else {
-            -hit.front_normal
-        };
+        let (entering, n) = hit.facing(d);
         let (n_in, n_out) = if entering { (1.0, m.ior) } else { (m.ior, 1.0) };
         let transmits = opts.terms.transmission && any_positive(m.transmission);
         let refraction = transmits.then(|| refract(d, n, n_in, n_out));

@@ -338,12 +338,7 @@ impl Recorder for TreeRecorder<'_> {
         }
         if let Some((bh, prim)) = &e.blocker {
             // A blocker's `entering` and normal are as seen from the shadow ray.
-            let entering = e.dir.dot(bh.front_normal) < 0.0;
-            let n = if entering {
-                bh.front_normal
-            } else {
-                -bh.front_normal
-            };
+            let (entering, n) = bh.facing(e.dir);
             let m = &self.scene.materials[self.scene.objects
                 [self.scene.prims[*prim as usize].object as usize]
                 .material as usize];

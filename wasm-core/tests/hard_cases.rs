@@ -202,11 +202,7 @@ fn hard_case_02_no_self_intersection() {
                                 primary_misses += 1;
                                 continue;
                             };
-                            let n = if ray.dir.dot(h.front_normal) < 0.0 {
-                                h.front_normal
-                            } else {
-                                -h.front_normal
-                            };
+                            let (_, n) = h.facing(ray.dir);
                             let r = reflect(ray.dir, n);
                             spawn_check(&shape, &h, n, r, Expect::NoHit, &mut tallies);
                             let s = v(rng.in_cone(d(n), std::f64::consts::FRAC_PI_2));
@@ -230,11 +226,7 @@ fn hard_case_02_no_self_intersection() {
                                 primary_misses += 1;
                                 continue;
                             };
-                            let n = if ray.dir.dot(h.front_normal) < 0.0 {
-                                h.front_normal
-                            } else {
-                                -h.front_normal
-                            };
+                            let (_, n) = h.facing(ray.dir);
                             let r = reflect(ray.dir, n);
                             let e = Expect::FarSide {
                                 min_dist: 0.5 * size,
@@ -282,11 +274,7 @@ fn hard_case_02_no_self_intersection() {
                                 primary_misses += 1;
                                 continue;
                             };
-                            let n = if ray.dir.dot(h.front_normal) < 0.0 {
-                                h.front_normal
-                            } else {
-                                -h.front_normal
-                            };
+                            let (_, n) = h.facing(ray.dir);
                             let r = reflect(ray.dir, n);
                             spawn_check(&shape, &h, n, r, Expect::NoHit, &mut tallies);
                             let s = v(rng.in_cone(d(n), std::f64::consts::FRAC_PI_2));

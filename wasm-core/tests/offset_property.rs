@@ -150,12 +150,7 @@ fn spawn_and_check(
     t: &mut Tally,
 ) -> Option<(Ray, GeomHit)> {
     let d = ray.dir;
-    let entering = d.dot(hit.front_normal) < 0.0;
-    let n = if entering {
-        hit.front_normal
-    } else {
-        -hit.front_normal
-    };
+    let (entering, n) = hit.facing(d);
     let ior = scene.materials[0].ior;
     let (n_in, n_out) = if entering { (1.0, ior) } else { (ior, 1.0) };
     let p = hit.point;
@@ -336,11 +331,7 @@ fn the_check_catches_self_intersection_without_an_offset() {
             let Some((hit, _)) = scene.closest_hit(&ray, Real::INFINITY) else {
                 continue;
             };
-            let n = if ray.dir.dot(hit.front_normal) < 0.0 {
-                hit.front_normal
-            } else {
-                -hit.front_normal
-            };
+            let (_, n) = hit.facing(ray.dir);
             let sr = Ray {
                 origin: hit.point,
                 dir: reflect(ray.dir, n),

@@ -28,6 +28,21 @@ pub struct GeomHit {
     pub front_normal: V3,
 }
 
+impl GeomHit {
+    /// The lecture's two rules at a hit, for a ray of direction `d`: `entering` (the ray meets
+    /// the front side: `d·N_front < 0`) and the normal turned toward the ray's start.
+    #[inline]
+    pub fn facing(&self, d: V3) -> (bool, V3) {
+        let entering = d.dot(self.front_normal) < 0.0;
+        let n = if entering {
+            self.front_normal
+        } else {
+            -self.front_normal
+        };
+        (entering, n)
+    }
+}
+
 /// A hit found but not yet made: the ray parameter and, for triangles, the barycentrics.
 /// Closest-hit search keeps only the nearest candidate and finishes it once.
 #[derive(Debug, Clone, Copy)]
