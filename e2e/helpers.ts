@@ -5,8 +5,8 @@ import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import type { Page } from "@playwright/test";
 import { PNG } from "pngjs";
-import { pixelOf } from "../web/src/camera";
-import type { SceneInfo, Vec3 } from "../web/src/types";
+import type { SceneInfo, Vec3 } from "../web/src/core/types";
+import { pixelOf } from "../web/src/inspect/camera";
 
 export const repo = resolve(dirname(fileURLToPath(import.meta.url)), "..");
 export const cliPath = join(repo, "wasm-core", "target", "release", "raytree");

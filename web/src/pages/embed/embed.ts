@@ -1,0 +1,229 @@
+// embed.html: a lecture demo for slides. Only the image, the ray-tree overlay and a minimal stepper,
+// filling its iframe: embed.html?lesson=…&pixel=X,Y&step=N (plus any tracer setting of the app's
+// links). Renders in workers with transferable buffers (no SharedArrayBuffer, no special headers), so
+// it runs in an iframe of any origin.
+import { $ } from "../../lib/dom";
+import "./embed.css";
+import { diagnosticText, parseErrorText } from "../../core/errors";
+import type { RayTree, SceneInfo } from "../../core/types";
+import { drawTree, farDistanceFor } from "../../inspect/draw";
+import { flatten } from "../../inspect/treeText";
+import { parseState, serializeState, tracerOptions } from "../../lib/urlState";
+import { RenderPool } from "../../render/pool";
+import type { WorkerLike } from "../../render/protocol";
+import { simdPreference, workerName } from "../../render/simd";
+import { makeTiles } from "../../render/tiles";
+import { loadCatalog } from "../../teach/lessons";
+import { withLessonSettings } from "../../teach/lessonView";
+import { Stepper } from "../../teach/stepper";
+
+const imageCanvas = $<HTMLCanvasElement>("image");
+const overlay = $<HTMLCanvasElement>("overlay");
+const stack = $<HTMLDivElement>("image-stack");
+const errorBox = $<HTMLParagraphElement>("embed-error");
+const openFull = $<HTMLAnchorElement>("open-full");
+const ctx = imageCanvas.getContext("2d") as CanvasRenderingContext2D;
+
+const catalog = loadCatalog();
+const parsed = parseState(location.search);
+const lesson =
+  catalog.lessons.find((l) => l.id === parsed.state.lesson) ??
+  catalog.lessons.find((l) => l.id === catalog.defaultId) ??
+  null;
+let state = withLessonSettings({ ...parsed.state, lesson: lesson?.id ?? null }, lesson?.meta?.settings);
+if (state.pixel === null) state.pixel = lesson?.pixel ?? null;
+if (state.presenter) document.body.classList.add("presenter");
+
+let info: SceneInfo | null = null;
+let tree: RayTree | null = null;
+let traceSeq = 0;
+
+const simd = simdPreference(location.search);
+const makeWorker = (): WorkerLike =>
+  new Worker(new URL("../../render/worker.ts", import.meta.url), {
+    type: "module",
+    name: workerName("raytree-embed", simd),
+  }) as unknown as WorkerLike;
+const workers = state.workers ?? Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
+const pool = new RenderPool(Array.from({ length: workers }, makeWorker));
+const tracer = new RenderPool([makeWorker()]);
+
+const optionsJson = (): string => JSON.stringify(tracerOptions(state));
+
+function writeUrl(): void {
+  const q = serializeState({ ...state, orbit: null });
+  history.replaceState(null, "", `${location.pathname}${q}`);
+  openFull.href = `index.html${q}`;
+}
+
+const stepper = new Stepper($<HTMLDivElement>("embed-stepper"), {
+  minimal: true,
+  onChange(step) {
+    state.step = step;
+    writeUrl();
+    drawOverlay();
+  },
+});
+
+function showError(lines: string[]): void {
+  errorBox.hidden = lines.length === 0;
+  errorBox.textContent = lines.join("; ");
+}
+
+function errorLines(text: string): string[] {
+  const r = parseErrorText(text);
+  const out = r.errors.map(diagnosticText);
+  if (r.text !== null) out.push(r.text);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------- overlay
+function placeOverlay(): { w: number; h: number } {
+  const r = imageCanvas.getBoundingClientRect();
+  const sr = stack.getBoundingClientRect();
+  overlay.style.left = `${r.left - sr.left}px`;
+  overlay.style.top = `${r.top - sr.top}px`;
+  overlay.style.width = `${r.width}px`;
+  overlay.style.height = `${r.height}px`;
+  const dpr = window.devicePixelRatio || 1;
+  const w = Math.max(1, Math.round(r.width * dpr));
+  const h = Math.max(1, Math.round(r.height * dpr));
+  if (overlay.width !== w || overlay.height !== h) {
+    overlay.width = w;
+    overlay.height = h;
+  }
+  return { w: r.width, h: r.height };
+}
+
+function drawOverlay(): void {
+  const { w, h } = placeOverlay();
+  const g = overlay.getContext("2d");
+  if (!g) return;
+  const dpr = window.devicePixelRatio || 1;
+  g.setTransform(dpr, 0, 0, dpr, 0, 0);
+  g.clearRect(0, 0, w, h);
+  if (!info || !tree) return;
+  const small = w < 360;
+  drawTree(
+    g,
+    info.camera,
+    flatten(tree),
+    {
+      pixelScale: w / info.camera.width,
+      highlight: stepper.current(),
+      pending: stepper.pending(),
+      settings: tree.settings,
+      farDistance: farDistanceFor(info),
+      labels: !small,
+      lineScale: document.body.classList.contains("presenter") ? 1.6 : small ? 0.8 : 1,
+    },
+    { primaryAsPoint: true },
+  );
+}
+new ResizeObserver(drawOverlay).observe(stack);
+
+// ---------------------------------------------------------------------------------------------- tracing
+function trace(resetStep: boolean): void {
+  if (!info || !state.pixel) return;
+  const [x, y] = state.pixel;
+  const seq = ++traceSeq;
+  stack.dataset.treeState = "loading";
+  tracer.trace(1, optionsJson(), x, y).then(
+    (text) => {
+      if (seq !== traceSeq) return;
+      tree = JSON.parse(text) as RayTree;
+      stepper.setTree(tree, resetStep ? (state.step === null ? null : 0) : state.step);
+      state.step = stepper.step;
+      writeUrl();
+      stack.dataset.pixel = `${x},${y}`;
+      stack.dataset.treeState = "ready";
+      drawOverlay();
+    },
+    (e: Error) => {
+      if (seq !== traceSeq) return;
+      stack.dataset.treeState = "error";
+      showError(errorLines(e.message));
+    },
+  );
+}
+
+stack.addEventListener("pointerdown", (ev) => {
+  if (!info) return;
+  const r = imageCanvas.getBoundingClientRect();
+  if (ev.clientX < r.left || ev.clientX > r.right || ev.clientY < r.top || ev.clientY > r.bottom) return;
+  const x = Math.floor(((ev.clientX - r.left) / r.width) * info.camera.width);
+  const y = Math.floor(((ev.clientY - r.top) / r.height) * info.camera.height);
+  state.pixel = [
+    Math.max(0, Math.min(info.camera.width - 1, x)),
+    Math.max(0, Math.min(info.camera.height - 1, y)),
+  ];
+  stack.focus({ preventScroll: true });
+  trace(true);
+});
+document.addEventListener("keydown", (ev) => {
+  if (stepper.handleKey(ev)) {
+    ev.preventDefault();
+    return;
+  }
+  // a clicker's Page Down / Space advances, Page Up goes back
+  if (ev.key === "PageDown" || (ev.key === " " && !(ev.target as HTMLElement).closest("button"))) {
+    stepper.act("next");
+    ev.preventDefault();
+  } else if (ev.key === "PageUp") {
+    stepper.act("back");
+    ev.preventDefault();
+  }
+});
+
+// ---------------------------------------------------------------------------------------------- start
+async function start(): Promise<void> {
+  writeUrl();
+  if (!lesson) {
+    imageCanvas.dataset.renderState = "error";
+    showError(["There are no lessons in this build."]);
+    return;
+  }
+  if (parsed.state.lesson !== null && parsed.state.lesson !== lesson.id)
+    showError([`lesson=${parsed.state.lesson}: no such lesson; showing ${lesson.id}`]);
+  document.title = `${lesson.title} — Ray Tree Lab`;
+  try {
+    const [text] = await Promise.all([pool.load(1, lesson.sceneJson), tracer.load(1, lesson.sceneJson)]);
+    info = JSON.parse(text) as SceneInfo;
+  } catch (e) {
+    imageCanvas.dataset.renderState = "error";
+    showError(errorLines((e as Error).message));
+    return;
+  }
+  const cam = info.camera;
+  imageCanvas.width = cam.width;
+  imageCanvas.height = cam.height;
+  if (state.pixel && (state.pixel[0] >= cam.width || state.pixel[1] >= cam.height)) state.pixel = null;
+  pool.render(
+    { sceneId: 1, options: optionsJson(), camera: null, tiles: makeTiles(cam.width, cam.height, 32) },
+    {
+      tile(t, rgba) {
+        ctx.putImageData(new ImageData(rgba as Uint8ClampedArray<ArrayBuffer>, t.w, t.h), t.x, t.y);
+      },
+      progress() {},
+      done() {
+        imageCanvas.dataset.renderState = "done";
+      },
+      error(message) {
+        imageCanvas.dataset.renderState = "error";
+        showError(errorLines(message));
+      },
+    },
+  );
+  drawOverlay();
+  trace(false);
+}
+
+Object.assign(window, {
+  rayTreeLab: {
+    tree: () => tree,
+    state: () => ({ ...state }),
+    stepper: () => ({ step: stepper.step, current: stepper.current(), steps: stepper.steps.length }),
+  },
+});
+state = { ...state };
+void start();

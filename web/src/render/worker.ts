@@ -1,0 +1,170 @@
+/// <reference lib="webworker" />
+// A tracer worker: owns one wasm Tracer, renders tiles and traces pixels on request.
+
+import { countMask, maskToRgba } from "../labs/mask";
+import initPlain, { Tracer as PlainTracer } from "../wasm-pkg/raytree_wasm.js";
+import plainUrl from "../wasm-pkg/raytree_wasm_bg.wasm?url";
+import initSimd, { Tracer as SimdTracer } from "../wasm-pkg-simd/raytree_wasm.js";
+import simdUrl from "../wasm-pkg-simd/raytree_wasm_bg.wasm?url";
+import type { FromWorker, ToWorker } from "./protocol";
+import { chooseBuild, type WasmBuild } from "./simd";
+
+declare const self: DedicatedWorkerGlobalScope;
+
+// The SIMD build when the browser validates a v128 instruction, else the plain one; the worker's
+// name may force either ("…simd=0" / "…simd=1", see simd.ts). Both builds export the same API.
+const build: WasmBuild = chooseBuild(self.name);
+type Tracer = PlainTracer;
+const Tracer: typeof PlainTracer = build === "simd" ? (SimdTracer as typeof PlainTracer) : PlainTracer;
+
+let tracer: Tracer | null = null;
+let sceneId = -1;
+let options = "";
+let camera: string | null = null;
+const ready =
+  build === "simd" ? initSimd({ module_or_path: simdUrl }) : initPlain({ module_or_path: plainUrl });
+
+function send(msg: FromWorker, transfer: Transferable[] = []): void {
+  self.postMessage(msg, transfer);
+}
+
+function errorText(e: unknown): string {
+  if (typeof e === "string") return e;
+  if (e instanceof Error) return e.message;
+  return String(e);
+}
+
+/** Brings the tracer to the requested options and camera (cheap when unchanged). */
+function configure(opts: string | null, cam: string | null | undefined): Tracer {
+  if (!tracer) throw new Error("no scene loaded");
+  if (opts !== null && opts !== options) {
+    tracer.set_options(opts);
+    options = opts;
+  }
+  if (cam !== undefined && cam !== camera) {
+    if (cam === null) tracer.reset_camera();
+    else tracer.set_camera(cam);
+    camera = cam;
+  }
+  return tracer;
+}
+
+async function handle(msg: ToWorker): Promise<void> {
+  await ready;
+  switch (msg.type) {
+    case "load": {
+      try {
+        const t = new Tracer(msg.sceneJson);
+        tracer?.free();
+        tracer = t;
+        sceneId = msg.sceneId;
+        options = "";
+        camera = null;
+        send({ type: "loaded", sceneId, info: t.scene_info(), warnings: t.warnings() });
+      } catch (e) {
+        send({ type: "load-error", sceneId: msg.sceneId, error: errorText(e) });
+      }
+      return;
+    }
+    case "tile": {
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        const t = configure(msg.options, msg.camera);
+        const start = performance.now();
+        const { x, y, w, h } = msg.tile;
+        const pixels = t.render_tile(x, y, w, h);
+        const c = t.last_counts();
+        const ms = performance.now() - start;
+        const rgba = pixels.buffer as ArrayBuffer;
+        send(
+          {
+            type: "tile",
+            generation: msg.generation,
+            tile: msg.tile,
+            rgba,
+            counts: [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0, c[3] ?? 0],
+            ms,
+          },
+          [rgba],
+        );
+      } catch (e) {
+        send({ type: "tile-error", generation: msg.generation, tile: msg.tile, error: errorText(e) });
+      }
+      return;
+    }
+    case "trace": {
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        // A pixel of the image is always traced with the scene's own camera.
+        const t = configure(msg.options, null);
+        send({ type: "trace", requestId: msg.requestId, tree: t.trace_pixel(msg.x, msg.y) });
+      } catch (e) {
+        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
+      }
+      return;
+    }
+    case "info": {
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        const t = configure(null, msg.camera);
+        send({ type: "info", requestId: msg.requestId, info: t.scene_info() });
+      } catch (e) {
+        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
+      }
+      return;
+    }
+    case "mask-tile": {
+      // Epsilon lab highlight: which pixels' trees have a self-intersection (web/src/epsilonLab.ts).
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        const t = configure(msg.options, msg.camera);
+        const start = performance.now();
+        const { x, y, w, h } = msg.tile;
+        const mask = t.self_hit_mask(x, y, w, h);
+        const rgba = maskToRgba(mask).buffer;
+        const ms = performance.now() - start;
+        send(
+          { type: "mask-tile", generation: msg.generation, tile: msg.tile, rgba, count: countMask(mask), ms },
+          [rgba],
+        );
+      } catch (e) {
+        send({ type: "mask-error", generation: msg.generation, tile: msg.tile, error: errorText(e) });
+      }
+      return;
+    }
+    case "sweep-render": {
+      // Speed vs error (web/src/sweepRunner.ts): one setting, the whole (reduced) image, timed.
+      try {
+        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
+        const t = configure(msg.options, msg.camera);
+        const w = t.width();
+        const h = t.height();
+        const times: number[] = [];
+        let pixels: Uint8Array | null = null;
+        let counts: [number, number, number, number] = [0, 0, 0, 0];
+        for (let run = 0; run < Math.max(1, msg.runs); run++) {
+          const start = performance.now();
+          pixels = t.render_tile(0, 0, w, h);
+          times.push(performance.now() - start);
+          const c = t.last_counts();
+          counts = [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0, c[3] ?? 0];
+        }
+        const rgba = (pixels as Uint8Array).buffer as ArrayBuffer;
+        send({ type: "sweep-render", requestId: msg.requestId, rgba, counts, times }, [rgba]);
+      } catch (e) {
+        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
+      }
+      return;
+    }
+  }
+}
+
+// Messages are handled strictly in order (a tile must see the scene loaded before it).
+let chain: Promise<void> = Promise.resolve();
+self.onmessage = (ev: MessageEvent<ToWorker>) => {
+  chain = chain.then(() => handle(ev.data)).catch((e) => send({ type: "fatal", error: errorText(e) }));
+};
+ready.then(
+  () => send({ type: "ready", build }),
+  (e) => send({ type: "fatal", error: `could not start the wasm tracer: ${errorText(e)}` }),
+);

@@ -1,0 +1,118 @@
+// The lessons, read from the repository's lessons/ folder at build time. Each lessons/<id>/ has
+// scene.json and, once written, lesson.json (title, summary, pixel, question) and lesson.md.
+
+export interface LessonMeta {
+  title?: string;
+  summary?: string;
+  pixel?: [number, number];
+  question?: unknown;
+  [key: string]: unknown;
+}
+
+export interface Lesson {
+  id: string;
+  title: string;
+  summary: string;
+  pixel: [number, number] | null;
+  meta: LessonMeta | null;
+  sceneJson: string;
+  /** The lesson's Markdown text, or null when it has none yet. */
+  markdown: string | null;
+}
+
+const scenes = import.meta.glob<string>("../../../lessons/*/scene.json", {
+  query: "?raw",
+  import: "default",
+  eager: true,
+});
+const metas = import.meta.glob<string>("../../../lessons/*/lesson.json", {
+  query: "?raw",
+  import: "default",
+  eager: true,
+});
+const texts = import.meta.glob<string>("../../../lessons/*/lesson.md", {
+  query: "?raw",
+  import: "default",
+  eager: true,
+});
+const indexes = import.meta.glob<string>("../../../lessons/index.json", {
+  query: "?raw",
+  import: "default",
+  eager: true,
+});
+
+const idOf = (path: string): string => path.split("/").at(-2) ?? path;
+
+function parseMeta(id: string, text: string | undefined, problems: string[]): LessonMeta | null {
+  if (text === undefined) return null;
+  try {
+    const v: unknown = JSON.parse(text);
+    if (v && typeof v === "object" && !Array.isArray(v)) return v as LessonMeta;
+    problems.push(`lessons/${id}/lesson.json is not a JSON object`);
+  } catch (e) {
+    problems.push(`lessons/${id}/lesson.json: ${(e as Error).message}`);
+  }
+  return null;
+}
+
+function validPixel(p: unknown): [number, number] | null {
+  if (Array.isArray(p) && p.length === 2 && p.every((v) => Number.isInteger(v) && v >= 0))
+    return [p[0] as number, p[1] as number];
+  return null;
+}
+
+function humanize(id: string): string {
+  return id.replace(/[-_]+/g, " ").replace(/^./, (c) => c.toUpperCase());
+}
+
+export interface LessonCatalog {
+  lessons: Lesson[];
+  defaultId: string | null;
+  /** Problems with the lesson files (shown in the page, not thrown). */
+  problems: string[];
+}
+
+export function loadCatalog(): LessonCatalog {
+  const problems: string[] = [];
+  const byId = new Map<string, Lesson>();
+  const metaById = new Map(Object.entries(metas).map(([p, t]) => [idOf(p), t]));
+  const textById = new Map(Object.entries(texts).map(([p, t]) => [idOf(p), t]));
+  for (const [path, sceneJson] of Object.entries(scenes)) {
+    const id = idOf(path);
+    const meta = parseMeta(id, metaById.get(id), problems);
+    byId.set(id, {
+      id,
+      title: typeof meta?.title === "string" ? meta.title : humanize(id),
+      summary: typeof meta?.summary === "string" ? meta.summary : "",
+      pixel: validPixel(meta?.pixel),
+      meta,
+      sceneJson,
+      markdown: textById.get(id) ?? null,
+    });
+  }
+  let order: string[] = [];
+  let defaultId: string | null = null;
+  const indexText = Object.values(indexes)[0];
+  if (indexText !== undefined) {
+    try {
+      const index = JSON.parse(indexText) as { default?: unknown; order?: unknown };
+      if (Array.isArray(index.order)) order = index.order.filter((x): x is string => typeof x === "string");
+      if (typeof index.default === "string") defaultId = index.default;
+    } catch (e) {
+      problems.push(`lessons/index.json: ${(e as Error).message}`);
+    }
+  }
+  const ordered: Lesson[] = [];
+  for (const id of order) {
+    const l = byId.get(id);
+    if (l) {
+      ordered.push(l);
+      byId.delete(id);
+    } else problems.push(`lessons/index.json lists "${id}", which has no scene.json`);
+  }
+  ordered.push(...[...byId.values()].sort((a, b) => a.id.localeCompare(b.id)));
+  if (defaultId === null || !ordered.some((l) => l.id === defaultId)) {
+    defaultId = ordered.find((l) => l.id === "classroom")?.id ?? ordered[0]?.id ?? null;
+  }
+  return { lessons: ordered, defaultId, problems };
+}

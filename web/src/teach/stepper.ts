@@ -1,0 +1,377 @@
+// The step-through debugger's controller and panel: step, back, over, out, end, restart, jump to a
+// node; the call stack, the formula of the step (KaTeX) and the getColor pseudo-code with the line
+// being executed. The script comes from steps.ts (derived from the tree JSON only).
+import katex from "katex";
+import "katex/dist/katex.min.css";
+import "./teach.css";
+import type { RayTree } from "../core/types";
+import { colour } from "../inspect/treeText";
+import {
+  clampStep,
+  deriveSteps,
+  PSEUDO_CODE,
+  pendingAt,
+  type Step,
+  type StepScript,
+  stepOut,
+  stepOver,
+} from "./steps";
+
+export interface StepperOptions {
+  /** Embed mode: only the buttons and the step's title. */
+  minimal?: boolean;
+  /** The ray tree panel (classes step-current / step-pending on its items; click to jump). */
+  treeEl?: HTMLElement | null;
+  /** Called after every change of step (null: the stepper is off, the whole tree shows). */
+  onChange(step: number | null): void;
+}
+
+export const SHORTCUTS: readonly [string, string, string][] = [
+  ["next", "N", "step"],
+  ["back", "B", "step back"],
+  ["over", "O", "step over (skip the call's subtree)"],
+  ["out", "U", "step out (finish this getColor)"],
+  ["end", "E", "run to the end"],
+  ["restart", "R", "restart at step 0"],
+  ["stop", "Escape", "stop stepping (show the whole tree)"],
+];
+
+type Action = "next" | "back" | "over" | "out" | "end" | "restart" | "stop";
+
+const LABELS: Record<Action, string> = {
+  restart: "« Restart",
+  back: "◀ Back",
+  next: "Step ▶",
+  over: "Step over ⤼",
+  out: "Step out ⤴",
+  end: "Run to end »",
+  stop: "✕ Stop",
+};
+
+function el<K extends keyof HTMLElementTagNameMap>(
+  tag: K,
+  props: Partial<HTMLElementTagNameMap[K]> & { testid?: string; cls?: string } = {},
+): HTMLElementTagNameMap[K] {
+  const e = document.createElement(tag);
+  const { testid, cls, ...rest } = props;
+  Object.assign(e, rest);
+  if (testid) e.dataset.testid = testid;
+  if (cls) e.className = cls;
+  return e;
+}
+
+export function renderTex(target: HTMLElement, tex: string, display = true): void {
+  try {
+    // Inline mode (with \displaystyle) so a long formula wraps at its relations and \quad gaps.
+    const src = display ? `\\displaystyle ${tex.replace(/\\quad /g, "\\quad\\allowbreak ")}` : tex;
+    katex.render(src, target, { displayMode: false, throwOnError: false, output: "htmlAndMathml" });
+  } catch {
+    target.textContent = tex;
+  }
+}
+
+export class Stepper {
+  readonly root: HTMLElement;
+  private readonly opts: StepperOptions;
+  private script: StepScript | null = null;
+  private tree: RayTree | null = null;
+  private k: number | null = null;
+  private pendingSet: Set<string> | null = null;
+  private readonly counter: HTMLElement;
+  private readonly titleEl: HTMLElement;
+  private readonly textEl: HTMLElement;
+  private readonly formulaEl: HTMLElement;
+  private readonly stackEl: HTMLOListElement;
+  private readonly codeEl: HTMLElement;
+  private readonly buttons = new Map<Action, HTMLButtonElement>();
+
+  constructor(root: HTMLElement, opts: StepperOptions) {
+    this.root = root;
+    this.opts = opts;
+    root.classList.add("stepper");
+    if (opts.minimal) root.classList.add("minimal");
+    root.dataset.testid = "stepper";
+    const bar = el("div", { cls: "step-bar", role: "toolbar" });
+    bar.setAttribute("aria-label", "Step-through controls");
+    const order: Action[] = opts.minimal
+      ? ["restart", "back", "next", "over", "out", "end"]
+      : ["restart", "back", "next", "over", "out", "end", "stop"];
+    for (const a of order) {
+      const sc = SHORTCUTS.find((s) => s[0] === a);
+      const b = el("button", { type: "button", testid: `step-${a}`, cls: a === "next" ? "primary-btn" : "" });
+      b.textContent = opts.minimal
+        ? (LABELS[a].split(" ").find((w) => /[^\w]/.test(w)) ?? LABELS[a])
+        : LABELS[a];
+      b.title = `${sc?.[2] ?? a} (${sc?.[1] ?? ""})`;
+      b.setAttribute("aria-label", `${sc?.[2] ?? a}`);
+      if (sc) b.setAttribute("aria-keyshortcuts", sc[1]);
+      b.addEventListener("click", () => this.act(a));
+      this.buttons.set(a, b);
+      bar.append(b);
+    }
+    this.counter = el("span", { cls: "step-counter", testid: "step-counter" });
+    this.counter.setAttribute("aria-live", "polite");
+    bar.append(this.counter);
+    this.titleEl = el("h4", { cls: "step-title", testid: "step-title" });
+    this.textEl = el("p", { cls: "step-text", testid: "step-text" });
+    this.formulaEl = el("div", { cls: "step-formula", testid: "step-formula" });
+    this.stackEl = el("ol", { cls: "call-stack", testid: "call-stack" });
+    this.stackEl.setAttribute("aria-label", "Call stack");
+    this.codeEl = el("pre", { cls: "pseudo-code", testid: "pseudo-code" });
+    this.codeEl.setAttribute("aria-label", "getColor pseudo-code");
+    PSEUDO_CODE.forEach((line, i) => {
+      const s = el("span", { cls: "code-line" });
+      s.dataset.line = String(i + 1);
+      const no = el("span", { cls: "ln" });
+      no.textContent = String(i + 1).padStart(2, " ");
+      no.setAttribute("aria-hidden", "true");
+      s.append(no, document.createTextNode(` ${line}\n`));
+      this.codeEl.append(s);
+    });
+    if (opts.minimal) {
+      root.append(bar, this.titleEl);
+    } else {
+      const cols = el("div", { cls: "step-cols" });
+      const left = el("div", { cls: "step-main" });
+      const sh = el("h5");
+      sh.textContent = "Call stack (innermost first)";
+      left.append(this.textEl, sh, this.stackEl);
+      const right = el("div", { cls: "step-side" });
+      const ch = el("h5");
+      ch.textContent = "getColor (the line executing is marked)";
+      right.append(ch, this.codeEl);
+      cols.append(left, right);
+      const help = el("details", { cls: "shortcuts" });
+      const sum = el("summary");
+      sum.textContent = "Keyboard shortcuts";
+      const dl = el("dl");
+      for (const [, key, what] of SHORTCUTS) {
+        const dt = el("dt");
+        const kbd = el("kbd");
+        kbd.textContent = key === "Escape" ? "Esc" : key;
+        dt.append(kbd);
+        const dd = el("dd");
+        dd.textContent = what;
+        dl.append(dt, dd);
+      }
+      const dt = el("dt");
+      dt.innerHTML = "<kbd>click</kbd>";
+      const dd = el("dd");
+      dd.textContent = "a node in the ray tree jumps to its step";
+      const dt2 = el("dt");
+      dt2.innerHTML = "<kbd>Space</kbd> <kbd>PgDn</kbd>";
+      const dd2 = el("dd");
+      dd2.textContent = "presenter mode: advance (PgUp: back)";
+      dl.append(dt, dd, dt2, dd2);
+      help.append(sum, dl);
+      root.append(bar, this.titleEl, this.formulaEl, cols, help);
+    }
+    opts.treeEl?.addEventListener("click", (ev) => {
+      if (this.k === null) return;
+      const li = (ev.target as HTMLElement).closest<HTMLElement>("[data-node-id]");
+      if (li?.dataset.nodeId) this.jumpToNode(li.dataset.nodeId);
+    });
+    this.render();
+  }
+
+  /** A new tree (or none). `step` (e.g. from the URL) starts the stepper there; null leaves it off. */
+  setTree(tree: RayTree | null, step: number | null = this.k === null ? null : 0): void {
+    this.tree = tree;
+    this.script = tree ? deriveSteps(tree) : null;
+    this.k = this.script && step !== null ? clampStep(this.script, step) : null;
+    this.update(false);
+  }
+
+  get active(): boolean {
+    return this.k !== null;
+  }
+  get step(): number | null {
+    return this.k;
+  }
+  get steps(): readonly Step[] {
+    return this.script?.steps ?? [];
+  }
+  /** The node of the current step (highlighted), or null. */
+  current(): string | null {
+    return this.k !== null ? (this.script?.steps[this.k]?.nodeId ?? null) : null;
+  }
+  /** Nodes not yet computed at the current step (dimmed), or null when not stepping. */
+  pending(): ReadonlySet<string> | null {
+    return this.pendingSet;
+  }
+
+  go(k: number | null): void {
+    if (!this.script) return;
+    this.k = k === null ? null : clampStep(this.script, k);
+    this.update(true);
+  }
+
+  act(a: Action): void {
+    if (!this.script) return;
+    const k = this.k;
+    const last = this.script.steps.length - 1;
+    switch (a) {
+      case "next":
+        this.go(k === null ? 0 : k + 1);
+        break;
+      case "back":
+        this.go(k === null ? last : k - 1);
+        break;
+      case "over":
+        this.go(k === null ? 0 : stepOver(this.script, k));
+        break;
+      case "out":
+        this.go(k === null ? last : stepOut(this.script, k));
+        break;
+      case "end":
+        this.go(last);
+        break;
+      case "restart":
+        this.go(0);
+        break;
+      case "stop":
+        this.go(null);
+        break;
+    }
+  }
+
+  jumpToNode(id: string): void {
+    const k = this.script?.firstStep.get(id);
+    if (k !== undefined) this.go(k);
+  }
+
+  /** The stepper's keyboard shortcuts; returns whether the key was handled. */
+  handleKey(ev: KeyboardEvent): boolean {
+    if (ev.ctrlKey || ev.metaKey || ev.altKey) return false;
+    const t = ev.target as HTMLElement | null;
+    if (t?.closest("input, textarea, select, [contenteditable=true]")) return false;
+    const key = ev.key.length === 1 ? ev.key.toLowerCase() : ev.key;
+    const map: Record<string, Action> = {
+      n: "next",
+      ".": "next",
+      b: "back",
+      ",": "back",
+      o: "over",
+      u: "out",
+      e: "end",
+      r: "restart",
+    };
+    let a = map[key];
+    if (key === "Escape" && this.k !== null) a = "stop";
+    if (!a || !this.script) return false;
+    this.act(a);
+    return true;
+  }
+
+  private update(notify: boolean): void {
+    this.pendingSet = this.script && this.k !== null ? pendingAt(this.script, this.k) : null;
+    this.render();
+    this.markTree();
+    if (notify) this.opts.onChange(this.k);
+  }
+
+  private markTree(): void {
+    const treeEl = this.opts.treeEl;
+    if (!treeEl) return;
+    const cur = this.current();
+    for (const li of treeEl.querySelectorAll<HTMLElement>("[data-node-id]")) {
+      const id = li.dataset.nodeId ?? "";
+      li.classList.toggle("step-pending", this.pendingSet?.has(id) ?? false);
+      li.classList.toggle("step-current", id === cur);
+      if (id === cur) {
+        // reveal the current node
+        for (let p = li.parentElement?.closest<HTMLElement>("[aria-expanded]"); p; ) {
+          p.setAttribute("aria-expanded", "true");
+          p = p.parentElement?.closest<HTMLElement>("[aria-expanded]");
+        }
+        const row = li.querySelector<HTMLElement>(".node-row");
+        const panel = treeEl.closest<HTMLElement>(".tree-panel");
+        if (row && panel) {
+          const pr = panel.getBoundingClientRect();
+          const r = row.getBoundingClientRect();
+          if (r.top < pr.top || r.bottom > pr.bottom) panel.scrollTop += r.top - pr.top - pr.height / 3;
+        }
+      }
+    }
+    treeEl.classList.toggle("stepping", this.k !== null);
+  }
+
+  private render(): void {
+    const s = this.k !== null ? this.script?.steps[this.k] : undefined;
+    const n = this.script?.steps.length ?? 0;
+    const root = this.root;
+    root.dataset.step = this.k === null ? "" : String(this.k);
+    root.dataset.steps = String(n);
+    root.dataset.nodeId = s?.nodeId ?? "";
+    root.dataset.kind = s?.kind ?? "";
+    root.dataset.line = s ? String(s.line) : "";
+    root.classList.toggle("active", !!s);
+    for (const [a, b] of this.buttons) {
+      const atEnd = this.k !== null && this.k >= n - 1;
+      const atStart = this.k !== null && this.k <= 0;
+      b.disabled =
+        n === 0 ||
+        (a === "stop" && this.k === null) ||
+        ((a === "next" || a === "over" || a === "out" || a === "end") && atEnd) ||
+        (a === "back" && atStart);
+    }
+    if (!this.script) {
+      this.counter.textContent = "";
+      this.titleEl.textContent = "Select a pixel, then step through its computation.";
+      this.textEl.textContent = "";
+      this.formulaEl.replaceChildren();
+      this.stackEl.replaceChildren();
+      this.markLine(null);
+      return;
+    }
+    if (!s) {
+      this.counter.textContent = `${n} steps`;
+      this.titleEl.textContent = this.opts.minimal
+        ? "Press Step ▶ to follow the recursion"
+        : `Press Step ▶ (N) to follow getColor for pixel ${this.tree?.pixel.join(",") ?? ""}, one operation at a time.`;
+      this.textEl.textContent = "";
+      this.formulaEl.replaceChildren();
+      this.stackEl.replaceChildren();
+      this.markLine(null);
+      return;
+    }
+    this.counter.textContent = `step ${s.index + 1} / ${n}`;
+    this.titleEl.textContent = this.opts.minimal ? `${s.index + 1}/${n} · ${s.title}` : s.title;
+    this.titleEl.title = s.text;
+    if (this.opts.minimal) return;
+    this.textEl.textContent = s.text;
+    renderTex(this.formulaEl, s.tex);
+    this.formulaEl.dataset.tex = s.tex;
+    this.stackEl.replaceChildren();
+    const frames = [...s.frames].reverse();
+    if (frames.length === 0) {
+      const li = el("li", { cls: "muted" });
+      li.textContent = "(empty: about to call getColor)";
+      this.stackEl.append(li);
+    }
+    for (const f of frames) {
+      const li = el("li");
+      li.dataset.testid = "stack-frame";
+      li.dataset.depth = String(f.depth);
+      li.dataset.nodeId = f.nodeId;
+      const code = el("code");
+      const ray = f.kind === "primary" ? "R" : f.kind === "reflected" ? "R'" : "T'";
+      code.textContent = `getColor(${ray}, ${f.rDepth}, ${colour(f.weight, 3)})`;
+      const meta = el("span", { cls: `muted kind-${f.kind}` });
+      meta.textContent = ` ${f.kind} · depth ${f.depth} · weight ${colour(f.weight, 4)}`;
+      li.append(code, meta);
+      this.stackEl.append(li);
+    }
+    this.markLine(s.line);
+  }
+
+  private markLine(line: number | null): void {
+    for (const l of this.codeEl.querySelectorAll<HTMLElement>(".code-line")) {
+      const on = line !== null && l.dataset.line === String(line);
+      l.classList.toggle("exec", on);
+      if (on) l.setAttribute("aria-current", "step");
+      else l.removeAttribute("aria-current");
+    }
+    this.codeEl.dataset.line = line === null ? "" : String(line);
+  }
+}

@@ -1,0 +1,139 @@
+import { describe, expect, it } from "vitest";
+import type { RayTree } from "../core/types";
+import { flatten } from "../inspect/treeText";
+import tirTree from "./fixtures/tir-tree.json";
+import {
+  clampStep,
+  deriveSteps,
+  nodeOrder,
+  PSEUDO_CODE,
+  pendingAt,
+  stepOut,
+  stepOver,
+  texNum,
+} from "./steps";
+
+// `raytree tree lessons/total-internal-reflection/scene.json --pixel 230,150 --max-depth 2`:
+// a prism with a TIR-pruned transmitted child, max_depth stubs, blocked and light-behind shadows.
+const tree = tirTree as unknown as RayTree;
+
+describe("deriveSteps", () => {
+  const script = deriveSteps(tree);
+  const { steps } = script;
+
+  it("reaches every node, in the tree's depth-first order", () => {
+    expect(nodeOrder(script)).toEqual(flatten(tree).map((f) => f.id));
+  });
+
+  it("starts with the outer call and ends with the primary ray's return", () => {
+    expect(steps[0]).toMatchObject({ kind: "call", nodeId: "0", line: 1, frames: [] });
+    expect(steps[1]).toMatchObject({ kind: "cast", nodeId: "0", line: 2 });
+    expect(steps.at(-1)).toMatchObject({ kind: "return", nodeId: "0", line: 17 });
+    expect(steps.map((s) => s.index)).toEqual(steps.map((_, i) => i));
+    for (const s of steps) {
+      expect(s.line).toBeGreaterThanOrEqual(1);
+      expect(s.line).toBeLessThanOrEqual(PSEUDO_CODE.length);
+    }
+  });
+
+  it("a hit's steps come in the recursion's order", () => {
+    const kinds = steps.filter((s) => s.frames.length === 1).map((s) => s.kind);
+    // primary frame: cast, hit, normal, emission, ambient, shadow(s), diffuse, specular, then children
+    expect(kinds.slice(0, 5)).toEqual(["cast", "hit", "normal", "emission", "ambient"]);
+    expect(kinds.indexOf("diffuse")).toBeGreaterThan(kinds.indexOf("shadow"));
+    expect(kinds.indexOf("specular")).toBe(kinds.indexOf("diffuse") + 1);
+    expect(kinds.at(-1)).toBe("return");
+  });
+
+  it("call stack frames carry depth, rDepth and the tree's weights", () => {
+    const deepest = steps.reduce((a, s) => (s.frames.length > a.frames.length ? s : a));
+    expect(deepest.frames.map((f) => f.depth)).toEqual([0, 1, 2]);
+    expect(deepest.frames.map((f) => f.rDepth)).toEqual([2, 1, 0]);
+    const t = tree.children.find((c) => c.kind === "transmitted");
+    expect(deepest.frames[1]?.weight).toEqual(t?.weight);
+  });
+
+  it("shows Snell's law with both angles, and sin²θout against 1 at the TIR check", () => {
+    const snell = steps.find((s) => s.kind === "snell");
+    const rf = tree.hit?.refraction;
+    expect(snell?.tex).toContain(texNum(rf?.theta_in_deg));
+    expect(snell?.tex).toContain(texNum(rf?.theta_out_deg));
+    expect(snell?.tex).toContain("\\le 1");
+    const tir = steps.find((s) => s.kind === "tir");
+    expect(tir?.tex).toContain("> 1");
+    expect(tir?.line).toBe(14);
+    const tirNode = flatten(tree).find((f) => f.node.pruned === "total_internal_reflection");
+    expect(tir?.nodeId).toBe(tirNode?.id);
+  });
+
+  it("prunes at max depth with the numbers of the tree, and shows light-behind shadows", () => {
+    const prune = steps.filter((s) => s.kind === "prune");
+    expect(prune.length).toBeGreaterThan(0);
+    for (const p of prune) expect(p.tex).toContain("2 - 2 = 0");
+    const blocked = steps.find((s) => s.kind === "shadow" && s.title.includes("blocked"));
+    expect(blocked?.line).toBe(8);
+    // a light behind the surface: no shadow ray (line 7)
+    const shadow = tree.children[0];
+    if (!shadow) throw new Error("fixture has no shadow child");
+    const behind: RayTree = {
+      ...tree,
+      children: [{ ...shadow, pruned: "light_behind_surface", direction: shadow.direction }],
+    };
+    const s2 = deriveSteps(behind).steps.find((s) => s.kind === "light-behind");
+    expect(s2).toMatchObject({ nodeId: "0.0", line: 7 });
+  });
+
+  it("the return step sums the terms to the node's colour", () => {
+    const ret = steps.at(-1);
+    expect(ret?.tex).toContain(texNum(tree.color[0]));
+    expect(ret?.tex).toContain(`(${tree.rgb8.join(",")})`);
+  });
+
+  it("accumulation follows each call, in the same frame as the call", () => {
+    steps.forEach((s, i) => {
+      if (s.kind !== "call" || i === 0) return;
+      const back = steps[stepOver(script, i)];
+      expect(back).toMatchObject({ kind: "accumulate", nodeId: s.nodeId });
+      expect(back?.frames.length).toBe(s.frames.length);
+    });
+  });
+});
+
+describe("navigation", () => {
+  const script = deriveSteps(tree);
+  const n = script.steps.length;
+
+  it("step over a plain step is the next step", () => {
+    expect(stepOver(script, 1)).toBe(2);
+  });
+
+  it("step out leaves the current frame", () => {
+    const inside = script.steps.findIndex((s) => s.frames.length === 3);
+    const out = stepOut(script, inside);
+    expect(script.steps[out]?.frames.length).toBe(2);
+    expect(script.steps[out]?.kind).toBe("accumulate");
+    // from the outermost frame, step out runs to the end
+    expect(stepOut(script, 1)).toBe(n - 1);
+  });
+
+  it("pending nodes shrink as the steps advance", () => {
+    expect(pendingAt(script, 0).size).toBe(flatten(tree).length - 1);
+    expect(pendingAt(script, n - 1).size).toBe(0);
+    expect(clampStep(script, 1e9)).toBe(n - 1);
+    expect(clampStep(script, -3)).toBe(0);
+  });
+
+  it("a miss is two steps after the call", () => {
+    const miss: RayTree = { ...tree, hit: null, terms: null, children: [], color: [0.1, 0.2, 0.3] };
+    const s = deriveSteps(miss).steps;
+    expect(s.map((x) => x.kind)).toEqual(["call", "cast", "miss"]);
+  });
+});
+
+describe("texNum", () => {
+  it("writes exponents as powers of ten", () => {
+    expect(texNum(2.5e-6, 3)).toBe("2.5\\times10^{-6}");
+    expect(texNum(0.5)).toBe("0.5");
+    expect(texNum(null)).toBe("\\text{—}");
+  });
+});
