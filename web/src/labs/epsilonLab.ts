@@ -3,6 +3,7 @@
 // self_hit_mask, computed tile by tile in lab workers and painted as a magenta layer).
 
 import type { OffsetMethod } from "../core/types";
+import { el } from "../lib/dom";
 import { LabPool } from "../render/labPool";
 import { makeTiles } from "../render/tiles";
 import type { LabHost } from "./labHost";
@@ -17,17 +18,6 @@ const METHODS: { value: OffsetMethod; label: string; hint: string }[] = [
   { value: "fixed", label: "fixed ε", hint: "the lecture's: ε along the normal" },
   { value: "none", label: "none", hint: "no offset: shows what goes wrong" },
 ];
-
-function el<K extends keyof HTMLElementTagNameMap>(
-  tag: K,
-  props: Partial<Record<string, string>> = {},
-  ...children: (Node | string)[]
-): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(props)) if (v !== undefined) e.setAttribute(k, v);
-  e.append(...children);
-  return e;
-}
 
 export class EpsilonLab {
   readonly root: HTMLDetailsElement;

@@ -2,6 +2,7 @@
 // plots time against error (SVG scatter, Pareto front joined), quotes the numbers behind "the
 // cutoff buys most of the speed for almost none of the error", and applies a clicked setting.
 
+import { el } from "../lib/dom";
 import type { LabHost } from "./labHost";
 import type { LabState } from "./labState";
 import {
@@ -22,16 +23,6 @@ import "./labs.css";
 const SVG = "http://www.w3.org/2000/svg";
 const COLOURS: Record<string, string> = { robust: "#4fc3f7", fixed: "#ffa552", none: "#ff5d5d" };
 
-function el<K extends keyof HTMLElementTagNameMap>(
-  tag: K,
-  props: Record<string, string> = {},
-  ...children: (Node | string)[]
-): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(props)) e.setAttribute(k, v);
-  e.append(...children);
-  return e;
-}
 function svg<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Record<string, string | number> = {}) {
   const e = document.createElementNS(SVG, tag);
   for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));

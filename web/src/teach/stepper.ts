@@ -1,7 +1,9 @@
 // The step-through debugger's controller and panel: step, back, over, out, end, restart, jump to a
 // node; the call stack, the formula of the step (KaTeX) and the getColor pseudo-code with the line
 // being executed. The script comes from steps.ts (derived from the tree JSON only).
+
 import katex from "katex";
+import { el } from "../lib/dom";
 import "katex/dist/katex.min.css";
 import "./teach.css";
 import type { RayTree } from "../core/types";
@@ -48,18 +50,6 @@ const LABELS: Record<Action, string> = {
   stop: "✕ Stop",
 };
 
-function el<K extends keyof HTMLElementTagNameMap>(
-  tag: K,
-  props: Partial<HTMLElementTagNameMap[K]> & { testid?: string; cls?: string } = {},
-): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  const { testid, cls, ...rest } = props;
-  Object.assign(e, rest);
-  if (testid) e.dataset.testid = testid;
-  if (cls) e.className = cls;
-  return e;
-}
-
 export function renderTex(target: HTMLElement, tex: string, display = true): void {
   try {
     // Inline mode (with \displaystyle) so a long formula wraps at its relations and \quad gaps.
@@ -91,14 +81,18 @@ export class Stepper {
     root.classList.add("stepper");
     if (opts.minimal) root.classList.add("minimal");
     root.dataset.testid = "stepper";
-    const bar = el("div", { cls: "step-bar", role: "toolbar" });
+    const bar = el("div", { class: "step-bar", role: "toolbar" });
     bar.setAttribute("aria-label", "Step-through controls");
     const order: Action[] = opts.minimal
       ? ["restart", "back", "next", "over", "out", "end"]
       : ["restart", "back", "next", "over", "out", "end", "stop"];
     for (const a of order) {
       const sc = SHORTCUTS.find((s) => s[0] === a);
-      const b = el("button", { type: "button", testid: `step-${a}`, cls: a === "next" ? "primary-btn" : "" });
+      const b = el("button", {
+        type: "button",
+        "data-testid": `step-${a}`,
+        class: a === "next" ? "primary-btn" : "",
+      });
       b.textContent = opts.minimal
         ? (LABELS[a].split(" ").find((w) => /[^\w]/.test(w)) ?? LABELS[a])
         : LABELS[a];
@@ -109,20 +103,20 @@ export class Stepper {
       this.buttons.set(a, b);
       bar.append(b);
     }
-    this.counter = el("span", { cls: "step-counter", testid: "step-counter" });
+    this.counter = el("span", { class: "step-counter", "data-testid": "step-counter" });
     this.counter.setAttribute("aria-live", "polite");
     bar.append(this.counter);
-    this.titleEl = el("h4", { cls: "step-title", testid: "step-title" });
-    this.textEl = el("p", { cls: "step-text", testid: "step-text" });
-    this.formulaEl = el("div", { cls: "step-formula", testid: "step-formula" });
-    this.stackEl = el("ol", { cls: "call-stack", testid: "call-stack" });
+    this.titleEl = el("h4", { class: "step-title", "data-testid": "step-title" });
+    this.textEl = el("p", { class: "step-text", "data-testid": "step-text" });
+    this.formulaEl = el("div", { class: "step-formula", "data-testid": "step-formula" });
+    this.stackEl = el("ol", { class: "call-stack", "data-testid": "call-stack" });
     this.stackEl.setAttribute("aria-label", "Call stack");
-    this.codeEl = el("pre", { cls: "pseudo-code", testid: "pseudo-code" });
+    this.codeEl = el("pre", { class: "pseudo-code", "data-testid": "pseudo-code" });
     this.codeEl.setAttribute("aria-label", "getColor pseudo-code");
     PSEUDO_CODE.forEach((line, i) => {
-      const s = el("span", { cls: "code-line" });
+      const s = el("span", { class: "code-line" });
       s.dataset.line = String(i + 1);
-      const no = el("span", { cls: "ln" });
+      const no = el("span", { class: "ln" });
       no.textContent = String(i + 1).padStart(2, " ");
       no.setAttribute("aria-hidden", "true");
       s.append(no, document.createTextNode(` ${line}\n`));
@@ -131,17 +125,17 @@ export class Stepper {
     if (opts.minimal) {
       root.append(bar, this.titleEl);
     } else {
-      const cols = el("div", { cls: "step-cols" });
-      const left = el("div", { cls: "step-main" });
+      const cols = el("div", { class: "step-cols" });
+      const left = el("div", { class: "step-main" });
       const sh = el("h5");
       sh.textContent = "Call stack (innermost first)";
       left.append(this.textEl, sh, this.stackEl);
-      const right = el("div", { cls: "step-side" });
+      const right = el("div", { class: "step-side" });
       const ch = el("h5");
       ch.textContent = "getColor (the line executing is marked)";
       right.append(ch, this.codeEl);
       cols.append(left, right);
-      const help = el("details", { cls: "shortcuts" });
+      const help = el("details", { class: "shortcuts" });
       const sum = el("summary");
       sum.textContent = "Keyboard shortcuts";
       const dl = el("dl");
@@ -345,7 +339,7 @@ export class Stepper {
     this.stackEl.replaceChildren();
     const frames = [...s.frames].reverse();
     if (frames.length === 0) {
-      const li = el("li", { cls: "muted" });
+      const li = el("li", { class: "muted" });
       li.textContent = "(empty: about to call getColor)";
       this.stackEl.append(li);
     }
@@ -357,7 +351,7 @@ export class Stepper {
       const code = el("code");
       const ray = f.kind === "primary" ? "R" : f.kind === "reflected" ? "R'" : "T'";
       code.textContent = `getColor(${ray}, ${f.rDepth}, ${colour(f.weight, 3)})`;
-      const meta = el("span", { cls: `muted kind-${f.kind}` });
+      const meta = el("span", { class: `muted kind-${f.kind}` });
       meta.textContent = ` ${f.kind} · depth ${f.depth} · weight ${colour(f.weight, 4)}`;
       li.append(code, meta);
       this.stackEl.append(li);
