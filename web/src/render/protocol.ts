@@ -1,4 +1,6 @@
-// Messages between the page and the tracer workers (web/src/worker.ts).
+// Messages between the page and the tracer workers (worker.ts). A worker handles messages strictly in
+// order and answers each with exactly one reply: its result, or the error variant `failureFor` builds
+// (or, when the worker itself is broken, a `fatal`).
 import type { Tile } from "./tiles";
 
 export type ToWorker =
@@ -69,4 +71,20 @@ export interface WorkerLike {
   onmessage: ((ev: MessageEvent<FromWorker>) => void) | null;
   onerror: ((ev: ErrorEvent) => void) | null;
   terminate(): void;
+}
+
+/** The error reply to `msg`; `error` is the core's error text (a JSON string), passed on untouched. */
+export function failureFor(msg: ToWorker, error: string): FromWorker {
+  switch (msg.type) {
+    case "load":
+      return { type: "load-error", sceneId: msg.sceneId, error };
+    case "tile":
+      return { type: "tile-error", generation: msg.generation, tile: msg.tile, error };
+    case "mask-tile":
+      return { type: "mask-error", generation: msg.generation, tile: msg.tile, error };
+    case "trace":
+    case "info":
+    case "sweep-render":
+      return { type: "request-error", requestId: msg.requestId, error };
+  }
 }

@@ -6,7 +6,7 @@ import initPlain, { Tracer as PlainTracer } from "../wasm-pkg/raytree_wasm.js";
 import plainUrl from "../wasm-pkg/raytree_wasm_bg.wasm?url";
 import initSimd, { Tracer as SimdTracer } from "../wasm-pkg-simd/raytree_wasm.js";
 import simdUrl from "../wasm-pkg-simd/raytree_wasm_bg.wasm?url";
-import type { FromWorker, ToWorker } from "./protocol";
+import { type FromWorker, failureFor, type ToWorker } from "./protocol";
 import { chooseBuild, type WasmBuild } from "./simd";
 
 declare const self: DedicatedWorkerGlobalScope;
@@ -49,113 +49,96 @@ function configure(opts: string | null, cam: string | null | undefined): Tracer 
   return tracer;
 }
 
-async function handle(msg: ToWorker): Promise<void> {
-  await ready;
+/**
+ * The tracer for a message about scene `id`, configured as `configure` does. Every message but
+ * "load" goes through here: a message for a scene this worker does not hold fails instead of
+ * silently tracing another scene.
+ */
+function tracerFor(id: number, opts: string | null, cam: string | null | undefined): Tracer {
+  if (id !== sceneId) throw new Error(`scene ${id} is not loaded in this worker`);
+  return configure(opts, cam);
+}
+
+function counts4(c: ArrayLike<number>): [number, number, number, number] {
+  return [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0, c[3] ?? 0];
+}
+
+/** Answers one message; a throw becomes the message's error reply (protocol.ts failureFor). */
+function answer(msg: ToWorker): void {
   switch (msg.type) {
     case "load": {
-      try {
-        const t = new Tracer(msg.sceneJson);
-        tracer?.free();
-        tracer = t;
-        sceneId = msg.sceneId;
-        options = "";
-        camera = null;
-        send({ type: "loaded", sceneId, info: t.scene_info(), warnings: t.warnings() });
-      } catch (e) {
-        send({ type: "load-error", sceneId: msg.sceneId, error: errorText(e) });
-      }
+      const t = new Tracer(msg.sceneJson);
+      tracer?.free();
+      tracer = t;
+      sceneId = msg.sceneId;
+      options = "";
+      camera = null;
+      send({ type: "loaded", sceneId, info: t.scene_info(), warnings: t.warnings() });
       return;
     }
     case "tile": {
-      try {
-        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
-        const t = configure(msg.options, msg.camera);
-        const start = performance.now();
-        const { x, y, w, h } = msg.tile;
-        const pixels = t.render_tile(x, y, w, h);
-        const c = t.last_counts();
-        const ms = performance.now() - start;
-        const rgba = pixels.buffer as ArrayBuffer;
-        send(
-          {
-            type: "tile",
-            generation: msg.generation,
-            tile: msg.tile,
-            rgba,
-            counts: [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0, c[3] ?? 0],
-            ms,
-          },
-          [rgba],
-        );
-      } catch (e) {
-        send({ type: "tile-error", generation: msg.generation, tile: msg.tile, error: errorText(e) });
-      }
+      const t = tracerFor(msg.sceneId, msg.options, msg.camera);
+      const start = performance.now();
+      const { x, y, w, h } = msg.tile;
+      const pixels = t.render_tile(x, y, w, h);
+      const counts = counts4(t.last_counts());
+      const ms = performance.now() - start;
+      const rgba = pixels.buffer as ArrayBuffer;
+      send({ type: "tile", generation: msg.generation, tile: msg.tile, rgba, counts, ms }, [rgba]);
       return;
     }
     case "trace": {
-      try {
-        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
-        // A pixel of the image is always traced with the scene's own camera.
-        const t = configure(msg.options, null);
-        send({ type: "trace", requestId: msg.requestId, tree: t.trace_pixel(msg.x, msg.y) });
-      } catch (e) {
-        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
-      }
+      // A pixel of the image is always traced with the scene's own camera.
+      const t = tracerFor(msg.sceneId, msg.options, null);
+      send({ type: "trace", requestId: msg.requestId, tree: t.trace_pixel(msg.x, msg.y) });
       return;
     }
     case "info": {
-      try {
-        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
-        const t = configure(null, msg.camera);
-        send({ type: "info", requestId: msg.requestId, info: t.scene_info() });
-      } catch (e) {
-        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
-      }
+      const t = tracerFor(msg.sceneId, null, msg.camera);
+      send({ type: "info", requestId: msg.requestId, info: t.scene_info() });
       return;
     }
     case "mask-tile": {
-      // Epsilon lab highlight: which pixels' trees have a self-intersection (web/src/epsilonLab.ts).
-      try {
-        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
-        const t = configure(msg.options, msg.camera);
-        const start = performance.now();
-        const { x, y, w, h } = msg.tile;
-        const mask = t.self_hit_mask(x, y, w, h);
-        const rgba = maskToRgba(mask).buffer;
-        const ms = performance.now() - start;
-        send(
-          { type: "mask-tile", generation: msg.generation, tile: msg.tile, rgba, count: countMask(mask), ms },
-          [rgba],
-        );
-      } catch (e) {
-        send({ type: "mask-error", generation: msg.generation, tile: msg.tile, error: errorText(e) });
-      }
+      // Epsilon lab highlight: which pixels' trees have a self-intersection (labs/epsilonLab.ts).
+      const t = tracerFor(msg.sceneId, msg.options, msg.camera);
+      const start = performance.now();
+      const { x, y, w, h } = msg.tile;
+      const mask = t.self_hit_mask(x, y, w, h);
+      const rgba = maskToRgba(mask).buffer;
+      const ms = performance.now() - start;
+      send(
+        { type: "mask-tile", generation: msg.generation, tile: msg.tile, rgba, count: countMask(mask), ms },
+        [rgba],
+      );
       return;
     }
     case "sweep-render": {
-      // Speed vs error (web/src/sweepRunner.ts): one setting, the whole (reduced) image, timed.
-      try {
-        if (msg.sceneId !== sceneId) throw new Error(`scene ${msg.sceneId} is not loaded in this worker`);
-        const t = configure(msg.options, msg.camera);
-        const w = t.width();
-        const h = t.height();
-        const times: number[] = [];
-        let pixels: Uint8Array | null = null;
-        let counts: [number, number, number, number] = [0, 0, 0, 0];
-        for (let run = 0; run < Math.max(1, msg.runs); run++) {
-          const start = performance.now();
-          pixels = t.render_tile(0, 0, w, h);
-          times.push(performance.now() - start);
-          const c = t.last_counts();
-          counts = [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0, c[3] ?? 0];
-        }
-        const rgba = (pixels as Uint8Array).buffer as ArrayBuffer;
-        send({ type: "sweep-render", requestId: msg.requestId, rgba, counts, times }, [rgba]);
-      } catch (e) {
-        send({ type: "request-error", requestId: msg.requestId, error: errorText(e) });
+      // Speed vs error (labs/sweepRunner.ts): one setting, the whole (reduced) image, timed.
+      const t = tracerFor(msg.sceneId, msg.options, msg.camera);
+      const w = t.width();
+      const h = t.height();
+      const times: number[] = [];
+      let pixels: Uint8Array | null = null;
+      let counts: [number, number, number, number] = [0, 0, 0, 0];
+      for (let run = 0; run < Math.max(1, msg.runs); run++) {
+        const start = performance.now();
+        pixels = t.render_tile(0, 0, w, h);
+        times.push(performance.now() - start);
+        counts = counts4(t.last_counts());
       }
+      const rgba = (pixels as Uint8Array).buffer as ArrayBuffer;
+      send({ type: "sweep-render", requestId: msg.requestId, rgba, counts, times }, [rgba]);
       return;
     }
+  }
+}
+
+async function handle(msg: ToWorker): Promise<void> {
+  await ready;
+  try {
+    answer(msg);
+  } catch (e) {
+    send(failureFor(msg, errorText(e)));
   }
 }
 
