@@ -7,6 +7,7 @@
 
 pub mod box_mesh;
 pub mod mesh_check;
+mod objects;
 mod parse;
 pub mod reader;
 

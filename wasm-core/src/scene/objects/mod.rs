@@ -1,0 +1,238 @@
+//! Reading one entry of the scene's `objects`: a shared head, the reader of its kind (sphere,
+//! plane, triangle, mesh, box; one file each), and a shared finish.
+//!
+//! - head: the object and its `"type"`, the fields that kind allows, the material by name;
+//! - kind: its own fields, compiled into primitives (`Builder`), its view record (`ObjectInfo`),
+//!   and whether it is thick (has an inside) or a thin surface;
+//! - finish: the lecture's "no thin transparent surfaces" warning, the object's record, and, if
+//!   the object raised an error, the removal of its primitives.
+//!
+//! Diagnostics come out in that order, field by field, so a scene's report is the same each time.
+
+mod r#box;
+mod builder;
+mod mesh;
+mod plane;
+mod sphere;
+mod triangle;
+
+pub use builder::Builder;
+
+use super::reader::{index, join, Reader};
+use super::{Material, Object, ObjectInfo, ObjectType};
+use serde_json::{Map, Value};
+use std::collections::HashMap;
+
+/// The materials objects name, as read from the scene's `materials`.
+pub struct MaterialTable<'a> {
+    /// Name → index into `list`.
+    pub index: &'a HashMap<String, usize>,
+    pub list: &'a [Material],
+}
+
+impl MaterialTable<'_> {
+    /// The index of the material `object.material` names; an error (listing the defined names,
+    /// sorted) when it names none.
+    fn lookup(&self, reader: &mut Reader, map: &Map<String, Value>, path: &str) -> Option<usize> {
+        let m = reader.required(map, path, "material")?;
+        let name = reader.string(m, &join(path, "material"))?;
+        match self.index.get(name) {
+            Some(&mi) => Some(mi),
+            None => {
+                let mut known: Vec<&str> = self.index.keys().map(|s| s.as_str()).collect();
+                known.sort_unstable();
+                reader.error(
+                    join(path, "material"),
+                    format!(
+                        "no material named \"{name}\" (defined: {})",
+                        if known.is_empty() {
+                            "none".to_string()
+                        } else {
+                            known.join(", ")
+                        }
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    fn name_of(&self, mi: usize) -> String {
+        match self.index.iter().find(|(_, &v)| v == mi) {
+            Some((name, _)) => name.clone(),
+            None => String::new(),
+        }
+    }
+}
+
+/// What the head read, handed to the kind's reader and to the finish.
+pub struct Head<'v> {
+    pub kind: ObjectType,
+    /// The object's JSON path, `objects[i]`.
+    pub path: String,
+    pub map: &'v Map<String, Value>,
+    /// The object's index in `Scene::objects` once it is added.
+    pub object: u32,
+    /// `None` after an error: the object is then not added.
+    pub material: Option<usize>,
+    /// The material transmits or refracts (an open mesh of it has no inside to refract into).
+    pub see_through: bool,
+    /// Errors and primitives before the kind's reader ran: an object that raised an error keeps
+    /// none of its primitives, and a mesh that added none without an error is all degenerate.
+    pub errors_before: usize,
+    pub prims_before: usize,
+}
+
+impl<'v> Head<'v> {
+    /// The required field `key` of the object (an error when missing).
+    pub fn field(&self, reader: &mut Reader, key: &str) -> Option<&'v Value> {
+        reader.required(self.map, &self.path, key)
+    }
+
+    /// The JSON path of the object's field `key`.
+    pub fn at(&self, key: &str) -> String {
+        join(&self.path, key)
+    }
+}
+
+/// What a kind's reader tells the finish.
+pub struct Surface {
+    /// Has an inside that rays enter and leave (the lecture's thick object).
+    pub thick: bool,
+    /// How the thin-surface warning names the object.
+    pub thin_name: &'static str,
+}
+
+/// Reads `objects[i]` into `b`, marking its material in `used`.
+pub fn read_object(
+    reader: &mut Reader,
+    b: &mut Builder,
+    v: &Value,
+    i: usize,
+    materials: &MaterialTable,
+    used: &mut [bool],
+) {
+    let Some(h) = read_head(reader, b, v, i, materials) else {
+        return;
+    };
+    let mut info = ObjectInfo {
+        kind: h.kind,
+        material: String::new(),
+        thick: false,
+        center: None,
+        radius: None,
+        point: None,
+        normal: None,
+        vertices: None,
+        triangles: None,
+        closed: None,
+        bounds_min: None,
+        bounds_max: None,
+    };
+    let surface = match h.kind {
+        ObjectType::Sphere => sphere::read(reader, b, &h, &mut info),
+        ObjectType::Plane => plane::read(reader, b, &h, &mut info),
+        ObjectType::Triangle => triangle::read(reader, b, &h, &mut info),
+        ObjectType::Mesh => mesh::read(reader, b, &h, &mut info),
+        ObjectType::Box => r#box::read(reader, b, &h, &mut info),
+    };
+    finish(reader, b, &h, info, surface, materials, used);
+}
+
+fn fields(kind: ObjectType) -> &'static [&'static str] {
+    match kind {
+        ObjectType::Sphere => sphere::FIELDS,
+        ObjectType::Plane => plane::FIELDS,
+        ObjectType::Triangle => triangle::FIELDS,
+        ObjectType::Mesh => mesh::FIELDS,
+        ObjectType::Box => r#box::FIELDS,
+    }
+}
+
+/// The head: `None` when the entry is not an object or its `"type"` is missing or unknown (then
+/// nothing else of it is read).
+fn read_head<'v>(
+    reader: &mut Reader,
+    b: &Builder,
+    v: &'v Value,
+    i: usize,
+    materials: &MaterialTable,
+) -> Option<Head<'v>> {
+    let path = index("objects", i);
+    let Some(map) = v.as_object() else {
+        reader.error(&path, "must be an object with a \"type\"");
+        return None;
+    };
+    let kind = match map.get("type").map(|t| t.as_str()) {
+        Some(Some("sphere")) => ObjectType::Sphere,
+        Some(Some("plane")) => ObjectType::Plane,
+        Some(Some("triangle")) => ObjectType::Triangle,
+        Some(Some("mesh")) => ObjectType::Mesh,
+        Some(Some("box")) => ObjectType::Box,
+        Some(_) => {
+            reader.error(
+                join(&path, "type"),
+                "must be one of \"sphere\", \"plane\", \"triangle\", \"mesh\", \"box\"",
+            );
+            return None;
+        }
+        None => {
+            reader.error(join(&path, "type"), "required field is missing");
+            return None;
+        }
+    };
+    reader.object(v, &path, fields(kind));
+    let material = materials.lookup(reader, map, &path);
+    let see_through = material.is_some_and(|mi| {
+        let m = &materials.list[mi];
+        m.transmission.max_element() > 0.0 || m.ior != 1.0
+    });
+    Some(Head {
+        kind,
+        object: b.objects.len() as u32,
+        material,
+        see_through,
+        errors_before: reader.errors.len(),
+        prims_before: b.prims.len(),
+        path,
+        map,
+    })
+}
+
+/// The finish: an object whose material failed is dropped here (its error is already reported).
+fn finish(
+    reader: &mut Reader,
+    b: &mut Builder,
+    h: &Head,
+    mut info: ObjectInfo,
+    surface: Surface,
+    materials: &MaterialTable,
+    used: &mut [bool],
+) {
+    let Some(mi) = h.material else {
+        return;
+    };
+    used[mi] = true;
+    let ior = materials.list[mi].ior;
+    if !surface.thick && ior != 1.0 {
+        reader.warn(
+            &h.path,
+            format!(
+                "a thin surface ({}) with ior {ior}: thin surfaces must have ior 1 (the lecture: no thin transparent surfaces), so refraction here is wrong",
+                surface.thin_name
+            ),
+        );
+    }
+    info.material = materials.name_of(mi);
+    info.thick = surface.thick;
+    b.objects.push(Object {
+        kind: h.kind,
+        material: mi as u32,
+        thick: surface.thick,
+    });
+    b.info.push(info);
+    // An object with an error adds no primitives the tracer could reach: the scene is rejected.
+    if reader.errors.len() > h.errors_before {
+        b.prims.truncate(h.prims_before);
+    }
+}
