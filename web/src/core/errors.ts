@@ -31,3 +31,11 @@ export function diagnosticText(d: Diagnostic): string {
   const where = d.line != null ? ` (line ${d.line}${d.column != null ? `, column ${d.column}` : ""})` : "";
   return `${d.path ? `${d.path}: ` : ""}${d.message}${where}`;
 }
+
+/** A failure's text as lines to show: one per error diagnostic (plain text as one line), and the warnings. */
+export function errorLines(text: string): { errors: string[]; warnings: Diagnostic[] } {
+  const r = parseErrorText(text);
+  const errors = r.errors.map(diagnosticText);
+  if (r.text !== null) errors.push(r.text);
+  return { errors, warnings: r.warnings };
+}

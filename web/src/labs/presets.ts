@@ -33,7 +33,7 @@ interface IndexEntry {
 
 /** Resolves "contact.json" / "../scene.json" against lessons/epsilon/presets/. */
 function sceneText(rel: string): string | undefined {
-  const parts = ["..", "..", "lessons", "epsilon", "presets"];
+  const parts = ["..", "..", "..", "lessons", "epsilon", "presets"];
   for (const p of rel.split("/")) {
     if (p === "..") parts.pop();
     else if (p !== ".") parts.push(p);
@@ -43,7 +43,7 @@ function sceneText(rel: string): string | undefined {
 
 export function loadPresets(): { presets: Preset[]; problems: string[] } {
   const problems: string[] = [];
-  const text = files["../../lessons/epsilon/presets/index.json"];
+  const text = files["../../../lessons/epsilon/presets/index.json"];
   if (text === undefined) return { presets: [], problems: ["lessons/epsilon/presets/index.json is missing"] };
   let entries: IndexEntry[] = [];
   try {

@@ -4,11 +4,13 @@
 // it runs in an iframe of any origin.
 import { $ } from "../../lib/dom";
 import "./embed.css";
-import { diagnosticText, parseErrorText } from "../../core/errors";
+import { errorLines } from "../../core/errors";
 import type { RayTree, SceneInfo } from "../../core/types";
-import { drawTree, farDistanceFor } from "../../inspect/draw";
+import { drawTree } from "../../inspect/draw";
+import { drawOptions, type RayFocus } from "../../inspect/overlay";
 import { flatten } from "../../inspect/treeText";
 import { parseState, serializeState, tracerOptions } from "../../lib/urlState";
+import { renderFrame } from "../../render/frame";
 import { RenderPool } from "../../render/pool";
 import type { WorkerLike } from "../../render/protocol";
 import { simdPreference, workerName } from "../../render/simd";
@@ -70,12 +72,8 @@ function showError(lines: string[]): void {
   errorBox.textContent = lines.join("; ");
 }
 
-function errorLines(text: string): string[] {
-  const r = parseErrorText(text);
-  const out = r.errors.map(diagnosticText);
-  if (r.text !== null) out.push(r.text);
-  return out;
-}
+const focus: RayFocus = { highlight: () => stepper.current(), pending: () => stepper.pending() };
+const errorText = (text: string): string[] => errorLines(text).errors;
 
 // ---------------------------------------------------------------------------------------------- overlay
 function placeOverlay(): { w: number; h: number } {
@@ -108,15 +106,14 @@ function drawOverlay(): void {
     g,
     info.camera,
     flatten(tree),
-    {
-      pixelScale: w / info.camera.width,
-      highlight: stepper.current(),
-      pending: stepper.pending(),
-      settings: tree.settings,
-      farDistance: farDistanceFor(info),
-      labels: !small,
-      lineScale: document.body.classList.contains("presenter") ? 1.6 : small ? 0.8 : 1,
-    },
+    drawOptions(
+      focus,
+      info,
+      tree,
+      w / info.camera.width,
+      !small,
+      document.body.classList.contains("presenter") ? 1.6 : small ? 0.8 : 1,
+    ),
     { primaryAsPoint: true },
   );
 }
@@ -142,7 +139,7 @@ function trace(resetStep: boolean): void {
     (e: Error) => {
       if (seq !== traceSeq) return;
       stack.dataset.treeState = "error";
-      showError(errorLines(e.message));
+      showError(errorText(e.message));
     },
   );
 }
@@ -191,26 +188,24 @@ async function start(): Promise<void> {
     info = JSON.parse(text) as SceneInfo;
   } catch (e) {
     imageCanvas.dataset.renderState = "error";
-    showError(errorLines((e as Error).message));
+    showError(errorText((e as Error).message));
     return;
   }
   const cam = info.camera;
   imageCanvas.width = cam.width;
   imageCanvas.height = cam.height;
   if (state.pixel && (state.pixel[0] >= cam.width || state.pixel[1] >= cam.height)) state.pixel = null;
-  pool.render(
+  renderFrame(
+    pool,
+    ctx,
     { sceneId: 1, options: optionsJson(), camera: null, tiles: makeTiles(cam.width, cam.height, 32) },
     {
-      tile(t, rgba) {
-        ctx.putImageData(new ImageData(rgba as Uint8ClampedArray<ArrayBuffer>, t.w, t.h), t.x, t.y);
-      },
-      progress() {},
       done() {
         imageCanvas.dataset.renderState = "done";
       },
       error(message) {
         imageCanvas.dataset.renderState = "error";
-        showError(errorLines(message));
+        showError(errorText(message));
       },
     },
   );

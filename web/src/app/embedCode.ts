@@ -1,6 +1,6 @@
 // The "copy embed code" snippet: an <iframe> of embed.html showing this view (lesson, pixel, step and
 // tracer settings), sized to the image.
-import { serializeState, type UrlState } from "../../lib/urlState";
+import { serializeState, type UrlState } from "../lib/urlState";
 
 const escapeAttr = (s: string) =>
   s.replace(/&/g, "&amp;").replace(/"/g, "&quot;").replace(/</g, "&lt;").replace(/>/g, "&gt;");

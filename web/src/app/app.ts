@@ -1,0 +1,361 @@
+// The app's one shared object: its state (a Store every panel subscribes to), the workers, and the
+// few commands that change more than one panel's part (open a lesson, load a scene, select a pixel,
+// change the settings). Panels own their DOM and listeners and are given this object; nothing here
+// touches the DOM except the URL.
+
+import { errorLines } from "../core/errors";
+import type { Diagnostic, RayTree, RenderSettings, SceneInfo, TracerOptions } from "../core/types";
+import { type FlatNode, flatten } from "../inspect/treeText";
+import { type LabState, labParams, parseLabState, withParams } from "../labs/labState";
+import { Store } from "../lib/store";
+import { emptyState, serializeState, tracerOptions, type UrlState } from "../lib/urlState";
+import { RenderPool } from "../render/pool";
+import type { WorkerLike } from "../render/protocol";
+import { simdPreference, workerName } from "../render/simd";
+import type { Lesson, LessonCatalog } from "../teach/lessons";
+import { withLessonSettings } from "../teach/lessonView";
+
+/** What the problems panel lists; every list is shown under its own heading. */
+export interface Problems {
+  /** Why the scene in use could not be loaded (its diagnostics, one line each). */
+  load: string[];
+  loadWarnings: Diagnostic[];
+  /** The scene editor's text has errors (the image keeps the last valid scene). */
+  editor: string[];
+  /** Parts of the link that were ignored. */
+  url: string[];
+}
+
+/** A scene the workers have loaded: its id in every worker and what the core reports of it. */
+export interface LoadedScene {
+  id: number;
+  info: SceneInfo;
+}
+
+export interface AppState {
+  /** The view's state, as the URL holds it (urlState.ts). */
+  view: UrlState;
+  lesson: Lesson | null;
+  /** The scene text in use: the lesson's, or the user's edit from the scene box. */
+  sceneJson: string;
+  /** The scene text is not the lesson's own (an edit, kept per lesson). */
+  customScene: boolean;
+  /** A preset scene of a lab is open: its title and summary replace the lesson's. */
+  preset: { title: string; summary: string } | null;
+  /** Set once the workers have loaded the scene text; null while loading or when it failed. */
+  scene: LoadedScene | null;
+  /** loading → ready, or error (the scene has errors: `problems.load`). */
+  sceneState: "none" | "loading" | "ready" | "error";
+  /** The selected pixel's ray tree (from the core) and its depth-first flattening. */
+  tree: RayTree | null;
+  flat: FlatNode[];
+  /** What the tree panel says when there is no tree (or above it). */
+  treeStatus: string;
+  treeState: "none" | "loading" | "ready" | "error";
+  /** The options JSON the tree was traced with and how long the trace took (ms), for tests and tools. */
+  treeTrace: { options: string; ms: number } | null;
+  /** The ray (a FlatNode id) under the pointer or focused in the panel. */
+  highlight: string | null;
+  /** Whether the highlight came from a view (the panel then reveals the row). */
+  highlightFromView: boolean;
+  problems: Problems;
+  /** Counts requests to render again with unchanged settings (a settings field committed as it was). */
+  refreshes: number;
+}
+
+/** The options the view renders with, as the workers receive them: equal strings, equal options. */
+export const optionsKey = (s: Readonly<AppState>): string => JSON.stringify(tracerOptions(s.view));
+
+const sameNumber = (a: number, b: number | undefined) =>
+  b !== undefined && Math.abs(a - b) <= 1e-7 * Math.max(1, Math.abs(b));
+
+export class App {
+  readonly store: Store<AppState>;
+  readonly catalog: LessonCatalog;
+  /** The labs' part of the URL (lab=epsilon|speed, preset, highlight, sweep=small; labState.ts). */
+  readonly labState: LabState;
+  /** ?simd=0 forces the plain wasm build, ?simd=1 the SIMD one; by default the workers detect it. */
+  readonly simdPref: ReturnType<typeof simdPreference>;
+  readonly workerCount: number;
+  /** The main image's workers (two tiles in flight each: the next is queued when one finishes). */
+  readonly renderPool: RenderPool;
+  /** A separate tracer for clicks and the inspection view, so neither waits for the main render. */
+  readonly inspector: RenderPool;
+  private sceneSeq = 0;
+  private traceSeq = 0;
+
+  constructor(o: { catalog: LessonCatalog; search: string; view: UrlState; urlProblems: string[] }) {
+    this.catalog = o.catalog;
+    const lab = parseLabState(o.search);
+    this.labState = lab.state;
+    this.simdPref = simdPreference(o.search);
+    this.workerCount = o.view.workers ?? Math.max(1, Math.min(8, navigator.hardwareConcurrency || 2));
+    this.renderPool = new RenderPool(
+      Array.from({ length: this.workerCount }, () => this.makeWorker()),
+      () => performance.now(),
+      { inFlight: 2 },
+    );
+    this.inspector = new RenderPool([this.makeWorker()]);
+    this.store = new Store<AppState>({
+      view: o.view,
+      lesson: null,
+      sceneJson: "",
+      customScene: false,
+      preset: null,
+      scene: null,
+      sceneState: "none",
+      tree: null,
+      flat: [],
+      treeStatus: "",
+      treeState: "none",
+      treeTrace: null,
+      highlight: null,
+      highlightFromView: false,
+      problems: { load: [], loadWarnings: [], editor: [], url: [...o.urlProblems, ...lab.problems] },
+      refreshes: 0,
+    });
+    // New settings: the selected pixel is traced again (the views re-render on the same change).
+    this.store.watch(optionsKey, () => this.retrace());
+  }
+
+  get state(): Readonly<AppState> {
+    return this.store.state;
+  }
+  get view(): Readonly<UrlState> {
+    return this.store.state.view;
+  }
+  get info(): SceneInfo | null {
+    return this.store.state.scene?.info ?? null;
+  }
+
+  makeWorker(): WorkerLike {
+    return new Worker(new URL("../render/worker.ts", import.meta.url), {
+      type: "module",
+      name: workerName("raytree", this.simdPref),
+    }) as unknown as WorkerLike;
+  }
+
+  /** Changes the view (the URL follows, and every panel watching the changed part). */
+  setView(patch: Partial<UrlState>): void {
+    this.store.update({ view: { ...this.view, ...patch } });
+  }
+
+  /** The options the main view renders with (overrides and term switches). */
+  options(): TracerOptions {
+    return tracerOptions(this.view);
+  }
+  optionsJson(): string {
+    return JSON.stringify(this.options());
+  }
+
+  /** The settings in effect: the view's overrides over the scene's render block. */
+  effective(): RenderSettings | null {
+    const r = this.info?.render;
+    if (!r) return null;
+    const v = this.view;
+    return {
+      max_depth: v.max_depth ?? r.max_depth,
+      min_contribution: v.min_contribution ?? r.min_contribution,
+      epsilon: v.epsilon ?? r.epsilon,
+      offset: v.offset ?? r.offset,
+    };
+  }
+
+  /** Sets render settings as overrides (a value equal to the scene's own is no override). */
+  applySettings(s: Partial<RenderSettings>): void {
+    const r = this.info?.render;
+    const patch: Partial<UrlState> = {};
+    if (s.max_depth !== undefined) patch.max_depth = s.max_depth === r?.max_depth ? null : s.max_depth;
+    if (s.min_contribution !== undefined)
+      patch.min_contribution = sameNumber(s.min_contribution, r?.min_contribution)
+        ? null
+        : s.min_contribution;
+    if (s.epsilon !== undefined) patch.epsilon = sameNumber(s.epsilon, r?.epsilon) ? null : s.epsilon;
+    if (s.offset !== undefined) patch.offset = s.offset === r?.offset ? null : s.offset;
+    this.setView(patch);
+  }
+
+  /** Renders the image again with the same settings (e.g. to time a frame). */
+  refresh(): void {
+    this.store.update({ refreshes: this.state.refreshes + 1 });
+  }
+
+  /** Rewrites the URL from the view and the labs' state (keeping ?simd= and the fragment). */
+  writeUrl(): void {
+    let q = withParams(serializeState(this.view), labParams(this.labState));
+    // ?simd=0|1 (which wasm build the workers run) is not view state, but a link keeps it.
+    if (this.simdPref !== "auto") q += `${q ? "&" : "?"}simd=${this.simdPref === "simd" ? 1 : 0}`;
+    history.replaceState(null, "", `${location.pathname}${q}${location.hash}`);
+  }
+
+  addUrlProblem(text: string): void {
+    const p = this.state.problems;
+    this.store.update({ problems: { ...p, url: [...p.url, text] } });
+  }
+  setEditorErrors(lines: string[]): void {
+    this.store.update({ problems: { ...this.state.problems, editor: lines } });
+  }
+
+  /** The lesson the URL names, or the default one (an unknown id is reported and replaced). */
+  chooseLesson(): Lesson | null {
+    const want = this.view.lesson ?? this.catalog.defaultId;
+    const found = this.catalog.lessons.find((l) => l.id === want) ?? null;
+    if (found || this.view.lesson === null) return found;
+    this.addUrlProblem(
+      `lesson=${this.view.lesson}: there is no lessons/${this.view.lesson}/scene.json; showing the default lesson`,
+    );
+    this.setView({ lesson: null });
+    return this.catalog.lessons.find((l) => l.id === this.catalog.defaultId) ?? null;
+  }
+
+  /**
+   * Opens a lesson: its settings (lesson.json) apply where the view sets nothing, and its stored
+   * edit, if any, is the scene (`sceneFor` asks the editor). `view` replaces the whole view first
+   * (choosing another lesson starts from a clean view).
+   */
+  async openLesson(
+    l: Lesson | null,
+    pixel: [number, number] | null,
+    sceneFor: (l: Lesson) => string,
+    view: UrlState = this.view,
+  ): Promise<void> {
+    if (!l) {
+      this.store.update({
+        view: { ...view, pixel },
+        lesson: null,
+        customScene: false,
+        preset: null,
+        sceneState: "error",
+        problems: {
+          ...this.state.problems,
+          load: ["There are no lessons: lessons/<id>/scene.json files are missing from this build."],
+        },
+      });
+      return;
+    }
+    const sceneJson = sceneFor(l);
+    this.store.update({
+      view: withLessonSettings({ ...view, pixel }, l.meta?.settings),
+      lesson: l,
+      sceneJson,
+      customScene: sceneJson !== l.sceneJson,
+      preset: null,
+      scene: null,
+    });
+    await this.loadScene(sceneJson);
+  }
+
+  /** Uses `text` as the scene (an edit, or a preset's) and loads it. */
+  async useScene(text: string, patch: Partial<AppState> = {}): Promise<void> {
+    const lesson = patch.lesson !== undefined ? patch.lesson : this.state.lesson;
+    this.store.update({
+      preset: null,
+      ...patch,
+      sceneJson: text,
+      customScene: patch.customScene ?? text !== lesson?.sceneJson,
+    });
+    await this.loadScene(text);
+  }
+
+  /** Loads the scene text into every worker; the panels follow `scene` and `sceneState`. */
+  private async loadScene(text: string): Promise<void> {
+    const id = ++this.sceneSeq;
+    this.traceSeq++;
+    this.renderPool.cancel();
+    this.inspector.cancel();
+    this.store.update({
+      scene: null,
+      sceneState: "loading",
+      problems: { ...this.state.problems, load: [], loadWarnings: [] },
+    });
+    let info: SceneInfo;
+    try {
+      const [infoText] = await Promise.all([this.renderPool.load(id, text), this.inspector.load(id, text)]);
+      if (id !== this.sceneSeq) return;
+      info = JSON.parse(infoText) as SceneInfo;
+    } catch (e) {
+      if (id !== this.sceneSeq) return;
+      const r = errorLines((e as Error).message);
+      this.store.update({
+        sceneState: "error",
+        problems: {
+          ...this.state.problems,
+          load: r.errors.length ? r.errors : ["the scene could not be loaded"],
+          loadWarnings: r.warnings,
+        },
+        tree: null,
+        flat: [],
+        treeStatus: "No tree: the scene has errors.",
+        treeState: "none",
+        highlight: null,
+      });
+      return;
+    }
+    // A pixel from the link outside this image is reported and dropped before anyone traces it.
+    const p = this.view.pixel;
+    if (p && (p[0] >= info.camera.width || p[1] >= info.camera.height)) {
+      this.addUrlProblem(
+        `pixel=${p.join(",")}: outside the ${info.camera.width}×${info.camera.height} image`,
+      );
+      this.setView({ pixel: null });
+    }
+    this.store.update({ scene: { id, info }, sceneState: "ready" });
+    if (this.view.pixel) this.retrace();
+    else this.setTree(null, "Select a pixel to see its ray tree.");
+  }
+
+  /** Selects a pixel (clamped to the image) and traces its tree. */
+  selectPixel(x: number, y: number): void {
+    const info = this.info;
+    if (!info) return;
+    const cx = Math.max(0, Math.min(info.camera.width - 1, Math.floor(x)));
+    const cy = Math.max(0, Math.min(info.camera.height - 1, Math.floor(y)));
+    this.setView({ pixel: [cx, cy] });
+    this.retrace();
+  }
+
+  /** Traces the selected pixel with the current options (the click worker; stale answers dropped). */
+  retrace(): void {
+    const scene = this.state.scene;
+    const pixel = this.view.pixel;
+    if (!scene || !pixel) return;
+    const [x, y] = pixel;
+    const seq = ++this.traceSeq;
+    const opts = this.optionsJson();
+    this.store.update({ treeState: "loading" });
+    const t0 = performance.now();
+    this.inspector.trace(scene.id, opts, x, y).then(
+      (text) => {
+        if (seq !== this.traceSeq) return;
+        this.setTree(JSON.parse(text) as RayTree, "", { options: opts, ms: performance.now() - t0 });
+      },
+      (e: Error) => {
+        if (seq !== this.traceSeq) return;
+        this.setTree(null, `Could not trace pixel ${x},${y}: ${errorLines(e.message).errors.join("; ")}`);
+        this.store.update({ treeState: "error" });
+      },
+    );
+  }
+
+  private setTree(tree: RayTree | null, status: string, trace: AppState["treeTrace"] = null): void {
+    this.store.update({
+      tree,
+      treeTrace: trace,
+      flat: tree ? flatten(tree) : [],
+      treeStatus: status,
+      treeState: tree ? "ready" : "none",
+      highlight: null,
+      highlightFromView: false,
+    });
+  }
+
+  setHighlight(id: string | null, fromView = false): void {
+    if (id === this.state.highlight) return;
+    this.store.update({ highlight: id, highlightFromView: fromView });
+  }
+
+  /** A clean view of another lesson (keeps only the worker count, a measurement setting). */
+  freshView(lesson: string | null): UrlState {
+    return { ...emptyState(), lesson, workers: this.view.workers };
+  }
+}

@@ -1,0 +1,315 @@
+// The ray-tree panel: the selected pixel's tree as an ARIA tree (one `treeitem` per node, arrow keys
+// as in the WAI-ARIA tree pattern), its header line, and the selected ray's details. Hovering or
+// focusing a row highlights that ray in both views; a ray highlighted in a view is revealed here.
+
+import type { App, AppState } from "../app/app";
+import type { RayNode, RayTree, Vec3 } from "../core/types";
+import { showRayDetails, termsLine } from "./rayDetails";
+import { colour, type FlatNode, findNode, num, summary } from "./treeText";
+
+export interface TreePanelElements {
+  /** The scrolling panel (only it scrolls to reveal a row, never the page). */
+  panel: HTMLElement;
+  tree: HTMLUListElement;
+  status: HTMLElement;
+  details: HTMLElement;
+  pixel: HTMLOutputElement;
+  expandAll: HTMLButtonElement;
+  collapseAll: HTMLButtonElement;
+}
+
+const domId = (id: string) => `node-${id.replace(/\./g, "-")}`;
+
+function swatch(c: Vec3): HTMLElement {
+  const s = document.createElement("span");
+  s.className = "chip";
+  const b = (v: number) => Math.round(Math.max(0, Math.min(1, v)) * 255);
+  s.style.background = `rgb(${b(c[0])}, ${b(c[1])}, ${b(c[2])})`;
+  s.setAttribute("aria-hidden", "true");
+  return s;
+}
+
+/** The numbers of a node on one line (depth, weight, hit, side, Snell, offset, colour). */
+export function numsLine(n: RayNode): string {
+  const parts: string[] = [`depth ${n.depth}`, `weight ${colour(n.weight)}`];
+  if (n.hit) {
+    parts.push(`t ${num(n.hit.t, 4)}`, `object #${n.hit.object} ${n.hit.object_type}`);
+    parts.push(n.hit.entering ? "entering" : "leaving");
+    parts.push(`n ${num(n.hit.n_in, 3)} → ${num(n.hit.n_out, 3)}`);
+    const rf = n.hit.refraction;
+    if (rf) {
+      parts.push(
+        rf.tir
+          ? `θin ${num(rf.theta_in_deg, 3)}°, θout — (TIR: sin²θout ${num(rf.sin2_out, 3)} > 1)`
+          : `θin ${num(rf.theta_in_deg, 3)}° → θout ${num(rf.theta_out_deg, 3)}°`,
+      );
+    }
+  }
+  if (n.kind === "shadow" && n.light_distance !== undefined)
+    parts.push(`light at ${num(n.light_distance, 3)}`);
+  if (n.offset_method) parts.push(`ε ${n.offset_method} ${num(n.offset_length, 2)}`);
+  parts.push(`colour ${colour(n.color)}`);
+  return parts.join(" · ");
+}
+
+/** The header line above a tree: pixel, 8-bit colour, ray count and the settings it was traced with. */
+export function treeHeader(t: RayTree, rays: number): string {
+  const p = t.pixel;
+  const s = t.settings;
+  return `Pixel ${p[0]},${p[1]} → rgb8 (${t.rgb8.join(", ")}) · ${rays} ray${rays === 1 ? "" : "s"} · max_depth ${s.max_depth}, min_contribution ${num(s.min_contribution, 3)}, ε ${num(s.epsilon, 3)} (${s.offset})`;
+}
+
+export class TreePanel {
+  constructor(
+    private readonly app: App,
+    private readonly e: TreePanelElements,
+  ) {
+    const s = app.store;
+    s.watch(
+      (st) => st.tree,
+      () => this.build(app.state),
+    );
+    s.watch(
+      (st) => st.treeStatus,
+      () => this.showStatus(app.state),
+    );
+    s.watch(
+      (st) => st.treeState,
+      (state) => {
+        if (state !== "none") e.tree.dataset.treeState = state;
+      },
+    );
+    const showPixel = (p: readonly [number, number] | null) => {
+      e.pixel.textContent = p ? `${p[0]},${p[1]}` : "";
+    };
+    showPixel(app.view.pixel);
+    s.watch((st) => st.view.pixel, showPixel);
+    s.watch(
+      (st) => st.highlight,
+      (id) => this.highlight(id, app.state.highlightFromView),
+    );
+    this.listen();
+  }
+
+  private showStatus(st: Readonly<AppState>): void {
+    const { status } = this.e;
+    status.textContent = st.tree ? treeHeader(st.tree, st.flat.length) : st.treeStatus;
+    status.hidden = status.textContent === "";
+  }
+
+  private build(st: Readonly<AppState>): void {
+    const { tree: treeEl, details } = this.e;
+    treeEl.replaceChildren();
+    details.replaceChildren();
+    this.showStatus(st);
+    const t = st.tree;
+    if (!t) return;
+    const byParent = new Map<string, FlatNode[]>();
+    for (const f of st.flat) {
+      if (f.parentId === null) continue;
+      const list = byParent.get(f.parentId) ?? [];
+      list.push(f);
+      byParent.set(f.parentId, list);
+    }
+    const root = st.flat[0];
+    if (root) {
+      const li = this.item(t, root, byParent);
+      li.tabIndex = 0;
+      treeEl.append(li);
+    }
+    if (st.treeTrace) {
+      treeEl.dataset.options = st.treeTrace.options;
+      treeEl.dataset.traceMs = String(st.treeTrace.ms);
+    }
+    treeEl.dataset.pixel = `${t.pixel[0]},${t.pixel[1]}`;
+    this.details("0");
+  }
+
+  private item(t: RayTree, f: FlatNode, byParent: Map<string, FlatNode[]>): HTMLLIElement {
+    const n = f.node;
+    const children = byParent.get(f.id) ?? [];
+    const li = document.createElement("li");
+    li.setAttribute("role", "treeitem");
+    li.id = domId(f.id);
+    li.dataset.testid = "ray-node";
+    li.dataset.nodeId = f.id;
+    li.dataset.kind = n.kind;
+    li.dataset.depth = String(n.depth);
+    if (n.hit) li.dataset.entering = String(n.hit.entering);
+    if (n.hit?.self_hit) li.dataset.selfHit = "true";
+    if (n.pruned) li.dataset.pruned = n.pruned;
+    if (n.kind === "shadow") li.dataset.blocked = String(!!n.blocked);
+    li.setAttribute("aria-level", String(f.level));
+    li.setAttribute("aria-setsize", String(f.siblings));
+    li.setAttribute("aria-posinset", String(f.index + 1));
+    li.tabIndex = -1;
+    const text = summary(n, t.settings);
+    li.setAttribute("aria-label", `${n.kind}, depth ${n.depth}: ${text}`);
+
+    const row = document.createElement("div");
+    row.className = "node-row";
+    const tw = document.createElement("button");
+    tw.type = "button";
+    tw.className = "twisty";
+    tw.tabIndex = -1;
+    tw.setAttribute("aria-hidden", "true");
+    tw.hidden = children.length === 0;
+    tw.textContent = "▾";
+    tw.addEventListener("click", (ev) => {
+      ev.stopPropagation();
+      toggle(li);
+    });
+    const main = document.createElement("div");
+    main.className = "node-main";
+    const badge = document.createElement("span");
+    badge.className = n.pruned ? "badge pruned" : `badge kind-${n.kind}`;
+    badge.textContent = n.kind;
+    main.append(badge, swatch(n.color), document.createTextNode(text));
+    if (n.hit?.self_hit) {
+      const tag = document.createElement("span");
+      tag.className = "badge self-hit";
+      tag.textContent = "self-intersection";
+      tag.title = "this ray re-hit the surface it left (hit.self_hit): the offset was too small";
+      main.append(tag);
+    }
+    const nums = document.createElement("div");
+    nums.className = "node-nums";
+    nums.textContent = numsLine(n);
+    row.append(tw, main, nums);
+    const tl = termsLine(n);
+    if (tl) {
+      const terms = document.createElement("div");
+      terms.className = "node-nums";
+      terms.textContent = tl;
+      row.append(terms);
+    }
+    li.append(row);
+    if (children.length) {
+      li.setAttribute("aria-expanded", "true");
+      const ul = document.createElement("ul");
+      ul.setAttribute("role", "group");
+      for (const c of children) ul.append(this.item(t, c, byParent));
+      li.append(ul);
+    }
+    row.addEventListener("mouseenter", () => this.app.setHighlight(f.id, false));
+    row.addEventListener("mouseleave", () => {
+      if (this.app.state.highlight === f.id && document.activeElement !== li) this.app.setHighlight(null);
+    });
+    row.addEventListener("click", () => this.focusItem(li));
+    li.addEventListener("focus", () => this.app.setHighlight(f.id, false));
+    return li;
+  }
+
+  private details(id: string): void {
+    const t = this.app.state.tree;
+    const n = t ? findNode(t, id) : null;
+    if (t && n) showRayDetails(this.e.details, n, t.settings);
+  }
+
+  private highlight(id: string | null, fromView: boolean): void {
+    for (const el of this.e.tree.querySelectorAll(".hl")) el.classList.remove("hl");
+    if (!id) return;
+    const li = document.getElementById(domId(id));
+    li?.classList.add("hl");
+    if (fromView && li) {
+      for (let p = parentItem(li); p; p = parentItem(p)) p.setAttribute("aria-expanded", "true");
+      const row = li.querySelector<HTMLElement>(".node-row");
+      if (row) this.reveal(row);
+    }
+    this.details(id);
+  }
+
+  /** Scrolls the tree panel (only it, never the page) so that `row` is visible. */
+  private reveal(row: HTMLElement): void {
+    const p = this.e.panel.getBoundingClientRect();
+    const r = row.getBoundingClientRect();
+    if (r.top < p.top) this.e.panel.scrollTop -= p.top - r.top + 8;
+    else if (r.bottom > p.bottom) this.e.panel.scrollTop += r.bottom - p.bottom + 8;
+  }
+
+  /** The items not inside a collapsed one, in document order. */
+  private visibleItems(): HTMLLIElement[] {
+    return [...this.e.tree.querySelectorAll<HTMLLIElement>("li[role=treeitem]")].filter((li) => {
+      for (let p = parentItem(li); p; p = parentItem(p))
+        if (p.getAttribute("aria-expanded") === "false") return false;
+      return true;
+    });
+  }
+
+  private focusItem(li: HTMLLIElement): void {
+    for (const other of this.e.tree.querySelectorAll<HTMLLIElement>("li[role=treeitem]")) other.tabIndex = -1;
+    li.tabIndex = 0;
+    li.focus();
+  }
+
+  private listen(): void {
+    const { tree: treeEl, expandAll, collapseAll } = this.e;
+    treeEl.addEventListener("keydown", (ev) => {
+      const li = (ev.target as HTMLElement).closest<HTMLLIElement>("li[role=treeitem]");
+      if (!li) return;
+      if (this.treeKey(ev.key, li)) ev.preventDefault();
+    });
+    treeEl.addEventListener("focusout", (ev) => {
+      if (!treeEl.contains(ev.relatedTarget as Node | null)) this.app.setHighlight(null);
+    });
+    expandAll.addEventListener("click", () => {
+      for (const li of treeEl.querySelectorAll<HTMLLIElement>("li[aria-expanded]")) toggle(li, true);
+    });
+    collapseAll.addEventListener("click", () => {
+      for (const li of treeEl.querySelectorAll<HTMLLIElement>("li[aria-expanded]"))
+        toggle(li, li.dataset.nodeId === "0");
+    });
+  }
+
+  /** The WAI-ARIA tree keys; returns whether `key` was one. */
+  private treeKey(key: string, li: HTMLLIElement): boolean {
+    const items = this.visibleItems();
+    const i = items.indexOf(li);
+    const go = (el: HTMLLIElement | undefined | null) => {
+      if (el) this.focusItem(el);
+    };
+    const expanded = li.getAttribute("aria-expanded");
+    switch (key) {
+      case "ArrowDown":
+        go(items[i + 1]);
+        return true;
+      case "ArrowUp":
+        go(items[i - 1]);
+        return true;
+      case "Home":
+        go(items[0]);
+        return true;
+      case "End":
+        go(items[items.length - 1]);
+        return true;
+      case "ArrowRight":
+        if (expanded === "false") toggle(li, true);
+        else if (expanded === "true") go(li.querySelector<HTMLLIElement>(":scope > ul > li"));
+        return true;
+      case "ArrowLeft":
+        if (expanded === "true") toggle(li, false);
+        else go(parentItem(li));
+        return true;
+      case "Enter":
+      case " ":
+        toggle(li);
+        return true;
+      case "*":
+        for (const s of li.parentElement?.querySelectorAll<HTMLLIElement>(":scope > li[aria-expanded]") ?? [])
+          toggle(s, true);
+        return true;
+      default:
+        return false;
+    }
+  }
+}
+
+function parentItem(li: Element): HTMLLIElement | null {
+  return li.parentElement?.closest<HTMLLIElement>("li[role=treeitem]") ?? null;
+}
+
+function toggle(li: HTMLLIElement, open?: boolean): void {
+  if (!li.hasAttribute("aria-expanded")) return;
+  const now = li.getAttribute("aria-expanded") === "true";
+  li.setAttribute("aria-expanded", String(open ?? !now));
+}
