@@ -6,9 +6,13 @@ use serde::Serialize;
 
 /// A camera as written in the scene file (world coordinates, f64).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 pub struct CameraSpec {
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub eye: [f64; 3],
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub target: [f64; 3],
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub up: [f64; 3],
     pub fov_y_deg: f64,
     pub width: u32,

@@ -5,6 +5,8 @@
 pub mod bench;
 pub mod bvh;
 pub mod camera;
+#[cfg(test)]
+mod core_types;
 pub mod diagnostics;
 pub mod geometry;
 pub mod json_locate;

@@ -12,6 +12,7 @@ pub const MAX_DEPTH_LIMIT: u64 = 64;
 
 /// How a secondary ray's origin is moved off the surface it leaves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "lowercase")]
 pub enum OffsetMethod {
     /// By a bound on the hit point's floating-point error, rounded away from the surface
@@ -36,6 +37,7 @@ impl OffsetMethod {
 /// Each term of the shading model can be switched off for teaching; a switched-off term casts
 /// no rays (shadows off means every light counts as visible).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 pub struct TermSwitches {
     pub emission: bool,
     pub ambient: bool,
@@ -162,6 +164,21 @@ impl RenderOptions {
     }
 }
 
+/// `set_options`' argument: every field optional; an absent one keeps the scene's value.
+// What `RenderOptions::apply` reads, declared for the generated TypeScript only; a test holds it
+// to `RENDER_FIELDS`/`TERM_FIELDS`.
+#[cfg(test)]
+#[derive(ts_rs::TS, Serialize)]
+#[ts(optional_fields)]
+pub(crate) struct TracerOptions {
+    pub max_depth: Option<u32>,
+    pub min_contribution: Option<f64>,
+    pub epsilon: Option<f64>,
+    pub offset: Option<OffsetMethod>,
+    #[ts(optional, type = "Partial<TermSwitches>")]
+    pub terms: Option<TermSwitches>,
+}
+
 /// Parses an override set (`{"max_depth": 2, "terms": {"shadows": false}}`) on top of `base`.
 pub fn apply_overrides(
     base: RenderOptions,
@@ -180,5 +197,55 @@ pub fn apply_overrides(
         Ok(opts)
     } else {
         Err(reader.errors)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn keys(v: serde_json::Value) -> Vec<String> {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    }
+
+    fn sorted(fields: &[&str]) -> Vec<String> {
+        let mut k: Vec<String> = fields.iter().map(|s| s.to_string()).collect();
+        k.sort();
+        k
+    }
+
+    /// The declared option types name exactly the fields the reader accepts.
+    #[test]
+    fn tracer_options_type_matches_the_fields_read() {
+        let all = TracerOptions {
+            max_depth: Some(1),
+            min_contribution: Some(0.5),
+            epsilon: Some(1e-3),
+            offset: Some(OffsetMethod::Fixed),
+            terms: Some(TermSwitches::default()),
+        };
+        assert_eq!(
+            keys(serde_json::to_value(all).unwrap()),
+            sorted(RENDER_FIELDS)
+        );
+        let terms = serde_json::to_value(TermSwitches::default()).unwrap();
+        assert_eq!(keys(terms), sorted(TERM_FIELDS));
+        // Every offset method's JSON name is the one the reader accepts.
+        for m in [
+            OffsetMethod::Robust,
+            OffsetMethod::Fixed,
+            OffsetMethod::None,
+        ] {
+            assert_eq!(serde_json::to_value(m).unwrap(), m.name());
+            let json = format!("{{\"offset\": \"{}\"}}", m.name());
+            assert_eq!(
+                apply_overrides(RenderOptions::default(), &json)
+                    .unwrap()
+                    .offset,
+                m
+            );
+        }
     }
 }

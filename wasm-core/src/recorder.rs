@@ -11,6 +11,7 @@ use crate::options::OffsetMethod;
 use crate::real::{Real, V3};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename_all = "snake_case"))]
 pub enum RayKind {
     Primary,
     Reflected,
@@ -30,6 +31,7 @@ impl RayKind {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename_all = "snake_case"))]
 pub enum PruneReason {
     MaxDepth,
     MinContribution,

@@ -29,23 +29,29 @@ fn c3(v: V3) -> P3 {
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename = "Refraction"))]
 pub struct RefractionNode {
     pub beta: f64,
     pub cos_in: f64,
     pub sin2_out: f64,
     pub theta_in_deg: f64,
-    /// `None` under total internal reflection.
+    /// `null` under total internal reflection.
     pub theta_out_deg: Option<f64>,
     pub tir: bool,
 }
 
+/// The closest intersection of a ray (for a shadow ray, its blocker).
 #[derive(Debug, Clone, Serialize, PartialEq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename = "Hit"))]
 pub struct HitNode {
     pub t: f64,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub point: P3,
     /// Unit normal facing the ray's start.
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub normal: P3,
     pub object: usize,
+    #[cfg_attr(test, ts(as = "crate::scene::ObjectType"))]
     pub object_type: &'static str,
     pub triangle: Option<u32>,
     pub material: String,
@@ -57,56 +63,91 @@ pub struct HitNode {
     pub self_hit: bool,
 }
 
+/// The amounts that add up to a node's `color`.
 #[derive(Debug, Clone, Serialize, PartialEq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename = "Terms"))]
 pub struct TermsNode {
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub emission: P3,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub ambient: P3,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub diffuse: P3,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub specular: P3,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub reflected: P3,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub transmitted: P3,
 }
 
+/// The render settings a tree was traced with (and `scene_info().render`).
 #[derive(Debug, Clone, Serialize, PartialEq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename = "RenderSettings"))]
 pub struct Settings {
     pub max_depth: u32,
     pub min_contribution: f64,
     pub epsilon: f64,
+    #[cfg_attr(test, ts(as = "crate::options::OffsetMethod"))]
     pub offset: &'static str,
 }
 
+/// One ray of a pixel's tree (docs/ray-tree.md).
 #[derive(Debug, Clone, Serialize, PartialEq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename = "RayNode"))]
 pub struct Node {
+    #[cfg_attr(test, ts(as = "crate::recorder::RayKind"))]
     pub kind: &'static str,
     pub depth: u32,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub origin: P3,
+    #[cfg_attr(test, ts(as = "Option<crate::core_types::Vec3>"))]
     pub direction: Option<P3>,
+    #[cfg_attr(test, ts(as = "Option<crate::core_types::Vec3>"))]
     pub surface_point: Option<P3>,
+    #[cfg_attr(test, ts(as = "Option<crate::core_types::Vec3>"))]
     pub offset: Option<P3>,
+    #[cfg_attr(test, ts(as = "Option<crate::options::OffsetMethod>"))]
     pub offset_method: Option<&'static str>,
     pub offset_length: Option<f64>,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub weight: P3,
     pub hit: Option<HitNode>,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
     pub color: P3,
     pub terms: Option<TermsNode>,
+    #[cfg_attr(test, ts(as = "Option<crate::recorder::PruneReason>"))]
     pub pruned: Option<&'static str>,
     pub children: Vec<Node>,
+    /// Shadow rays only: the light's index in the scene's `lights`.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
     pub light: Option<usize>,
+    /// Shadow rays only: an object lies between the point and the light.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
     pub blocked: Option<bool>,
+    /// Shadow rays only.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional, as = "Option<crate::core_types::Vec3>"))]
     pub light_position: Option<P3>,
+    /// Shadow rays only: from the shadow ray's origin to the light.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
     pub light_distance: Option<f64>,
     /// Root only: the pixel, its rendered 8-bit value and the settings that produced the tree.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
     pub pixel: Option<[u32; 2]>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
     pub rgb8: Option<[u8; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
     pub settings: Option<Settings>,
+    /// Root only: the tree stopped recording at `MAX_TREE_NODES` nodes (the pixel is unaffected).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
     pub truncated: Option<bool>,
 }
 
