@@ -446,3 +446,420 @@ fn warnings_go_to_stderr_and_do_not_fail() {
         .unwrap()
         .starts_with("ok: 1 objects, 0 lights"));
 }
+
+// ------------------------------------------------------------------ the clap command line
+
+fn stdout_of(out: &Output) -> String {
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+fn stderr_of(out: &Output) -> String {
+    String::from_utf8(out.stderr.clone()).unwrap()
+}
+
+#[test]
+fn help_lists_every_command_and_its_flags() {
+    let out = ok(&["--help"]);
+    let help = stdout_of(&out);
+    assert!(help.contains("Usage: raytree <COMMAND>"), "{help}");
+    for c in [
+        "render",
+        "tree",
+        "validate",
+        "export-pov",
+        "generate",
+        "bench",
+    ] {
+        assert!(help.contains(&format!("\n  {c} ")), "{c} in\n{help}");
+    }
+    for s in ["Exit status", "--version", "--help"] {
+        assert!(help.contains(s), "{s} in\n{help}");
+    }
+    assert_eq!(stdout_of(&ok(&["-h"])).lines().next(), help.lines().next());
+    let overrides = [
+        "--width <W>",
+        "--height <H>",
+        "--max-depth <N>",
+        "--min-contribution <X>",
+        "--epsilon <E>",
+        "--offset <robust|fixed|none>",
+    ];
+    let cases: Vec<(&str, Vec<&str>)> = vec![
+        (
+            "render",
+            [
+                &[
+                    "<SCENE.json>",
+                    "-o, --output <OUT.png>",
+                    "--threads <N>",
+                    "--stats",
+                ][..],
+                &overrides,
+            ]
+            .concat(),
+        ),
+        (
+            "tree",
+            [
+                &[
+                    "<SCENE.json>",
+                    "--pixel <X,Y>",
+                    "--format <FORMAT>",
+                    "[default: json]",
+                    "text",
+                ][..],
+                &overrides,
+            ]
+            .concat(),
+        ),
+        ("validate", [&["<SCENE.json>"][..], &overrides].concat()),
+        (
+            "export-pov",
+            [
+                &["<SCENE.json>", "-o, --output <SCENE.pov>"][..],
+                &overrides,
+            ]
+            .concat(),
+        ),
+        (
+            "generate",
+            vec![
+                "<KIND>",
+                "spheres",
+                "icosphere",
+                "torus",
+                "--size <N>",
+                "-o, --output <SCENE.json>",
+            ],
+        ),
+        (
+            "bench",
+            vec![
+                "<SCENE.json>...",
+                "--size <MAX_SIDE>",
+                "[default: 192]",
+                "--runs <N>",
+                "[default: 3]",
+                "--threads <N>",
+                "[default: 1]",
+                "--max-depth <N>",
+                "[default: 8]",
+                "--with-f64 <PATH_TO_F64_RAYTREE>",
+                "--reference-png <PNG>",
+                "--json",
+            ],
+        ),
+    ];
+    for (command, flags) in cases {
+        for help_flag in ["--help", "-h"] {
+            let help = stdout_of(&ok(&[command, help_flag]));
+            assert!(
+                help.contains(&format!("Usage: raytree {command} ")),
+                "{command} {help_flag}:\n{help}"
+            );
+            for f in &flags {
+                assert!(
+                    help.contains(f),
+                    "`{f}` in raytree {command} {help_flag}:\n{help}"
+                );
+            }
+        }
+        assert_eq!(
+            stdout_of(&ok(&["help", command])),
+            stdout_of(&ok(&[command, "--help"]))
+        );
+    }
+}
+
+#[test]
+fn version_prints_the_crate_version_and_precision() {
+    for flag in ["--version", "-V"] {
+        let out = ok(&[flag]);
+        let v = stdout_of(&out);
+        let precision = if cfg!(feature = "f64") { "f64" } else { "f32" };
+        assert_eq!(
+            v.trim_end(),
+            format!("raytree {} ({precision})", env!("CARGO_PKG_VERSION"))
+        );
+    }
+}
+
+#[test]
+fn usage_errors_exit_2_with_claps_message() {
+    let scene = classroom();
+    let png = tmp("usage.png");
+    let png = png.to_str().unwrap();
+    let out = run(&["render", &scene, "-o", png, "--bogus"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    let err = stderr_of(&out);
+    for want in [
+        "error: unexpected argument '--bogus' found",
+        "Usage: raytree render ",
+        "For more information, try '--help'.",
+    ] {
+        assert!(err.contains(want), "`{want}` in\n{err}");
+    }
+    // A near miss gets clap's suggestion.
+    let err = stderr_of(&run(&["render", &scene, "-o", png, "--stat"]));
+    assert!(
+        err.contains("a similar argument exists: '--stats'"),
+        "{err}"
+    );
+    // Every subcommand, and every kind of usage error.
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["paint"], "error: unrecognized subcommand 'paint'"),
+        (vec![], "error: 'raytree' requires a subcommand"),
+        (
+            vec!["--bogus"],
+            "error: unexpected argument '--bogus' found",
+        ),
+        (
+            vec!["tree", &scene, "--pixel", "1,1", "--format", "xml"],
+            "error: invalid value 'xml' for '--format <FORMAT>'",
+        ),
+        (
+            vec!["tree", &scene, "--pixel", "1,x"],
+            "error: --pixel: bad Y in '1,x'",
+        ),
+        (
+            vec!["render", &scene, "-o", png, "--threads", "0"],
+            "error: --threads: must be from 1 to 256",
+        ),
+        (vec!["validate"], "<SCENE.json>"),
+        (
+            vec!["validate", &scene, "--stats"],
+            "error: unexpected argument '--stats' found",
+        ),
+        (vec!["export-pov", &scene], "--output <SCENE.pov>"),
+        (
+            vec!["generate", "cube", "-o", png],
+            "error: invalid value 'cube' for '<KIND>'",
+        ),
+        (
+            vec!["generate", "torus", "-o", png, "--size", "x"],
+            "error: --size: 'x' is not a whole number",
+        ),
+        (vec!["bench"], "bench needs at least one SCENE.json"),
+        (
+            vec!["bench", &scene, "--runs", "0"],
+            "error: --runs: '0' must be a whole number from 1 to 100",
+        ),
+        (
+            vec!["bench", &scene, "--frobnicate"],
+            "error: unexpected argument '--frobnicate' found",
+        ),
+        (vec!["bench", &scene, "--size"], "--size needs a value"),
+    ];
+    for (args, want) in cases {
+        let out = run(&args);
+        let err = stderr_of(&out);
+        assert_eq!(out.status.code(), Some(2), "raytree {args:?}:\n{err}");
+        assert!(err.contains(want), "raytree {args:?}: `{want}` in\n{err}");
+        assert!(err.contains("try '--help'"), "raytree {args:?}:\n{err}");
+    }
+}
+
+#[test]
+fn a_bad_scene_and_other_runtime_failures_exit_1() {
+    let bad = tmp("bad-exit.json");
+    std::fs::write(
+        &bad,
+        r#"{"camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 40, "width": 4, "height": 4},
+  "materials": {"m": {}},
+  "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": -1, "material": "m"}]}"#,
+    )
+    .unwrap();
+    let bad = bad.to_str().unwrap();
+    let png = tmp("bad-exit.png");
+    let png = png.to_str().unwrap();
+    let scene = classroom();
+    let missing = tmp("no-such-scene.json");
+    let missing = missing.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["render", bad, "-o", png], "invalid scene"),
+        (
+            vec!["tree", bad, "--pixel", "0,0", "--format", "text"],
+            "invalid scene",
+        ),
+        (vec!["validate", bad], "objects[0].radius: must be > 0"),
+        (vec!["export-pov", bad, "-o", png], "invalid scene"),
+        (vec!["validate", missing], "no-such-scene.json"),
+        (vec!["bench", missing], "no-such-scene.json"),
+        (
+            vec!["validate", &scene, "--max-depth", "65"],
+            "max_depth: must be an integer from 0 to 64, found 65",
+        ),
+        (
+            vec!["tree", &scene, "--pixel", "0,512"],
+            "--pixel: 0,512 is outside the 512x512 image",
+        ),
+        (
+            vec!["generate", "icosphere", "--size", "9", "-o", png],
+            "icosphere: subdivisions must be at most 8",
+        ),
+    ];
+    for (args, want) in cases {
+        let out = run(&args);
+        let err = stderr_of(&out);
+        assert_eq!(out.status.code(), Some(1), "raytree {args:?}:\n{err}");
+        assert!(err.starts_with("raytree: "), "raytree {args:?}:\n{err}");
+        assert!(err.contains(want), "raytree {args:?}: `{want}` in\n{err}");
+        assert!(out.stdout.is_empty(), "raytree {args:?}");
+    }
+}
+
+/// A lesson's scene path and its chosen pixel (`lesson.json`).
+fn lesson(id: &str) -> (String, String, Value) {
+    let l: Value = serde_json::from_str(
+        &std::fs::read_to_string(scene_path(&format!("../lessons/{id}/lesson.json"))).unwrap(),
+    )
+    .unwrap();
+    let px = format!("{},{}", l["pixel"][0], l["pixel"][1]);
+    (scene_path(&format!("../lessons/{id}/scene.json")), px, l)
+}
+
+/// The tree's nodes in depth-first order with their level in the tree (root 0).
+fn levels(n: &Value, level: usize, out: &mut Vec<(usize, Value)>) {
+    out.push((level, n.clone()));
+    for c in n["children"].as_array().unwrap() {
+        levels(c, level + 1, out);
+    }
+}
+
+/// The `--format text` listing and the JSON tree of the same pixel.
+fn text_and_json(id: &str) -> (String, Vec<(usize, Value)>) {
+    let (scene, px, _) = lesson(id);
+    let text = stdout_of(&ok(&["tree", &scene, "--pixel", &px, "--format", "text"]));
+    let json: Value =
+        serde_json::from_slice(&ok(&["tree", &scene, "--pixel", &px]).stdout).unwrap();
+    let mut nodes = Vec::new();
+    levels(&json, 0, &mut nodes);
+    (text, nodes)
+}
+
+#[test]
+fn tree_format_text_lists_one_line_per_node_indented_by_the_tree() {
+    let (scene, px, l) = lesson("classroom");
+    let (text, nodes) = text_and_json("classroom");
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(text.ends_with('\n'));
+    assert_eq!(lines.len(), nodes.len(), "one line per node:\n{text}");
+    assert!(nodes.len() > 10, "the classroom pixel has a deep tree");
+    // The root: primary, the lesson's object, the pixel, its rgb8 and the settings.
+    let root = &nodes[0].1;
+    let hit_object = l["expect"]["hit_object"].as_u64().unwrap();
+    assert!(
+        lines[0].starts_with(&format!(
+            "primary depth 0: hit #{hit_object} sphere \"glass\", t "
+        )),
+        "{}",
+        lines[0]
+    );
+    let rgb8: Vec<String> = root["rgb8"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.to_string())
+        .collect();
+    for want in [
+        "entering".to_string(),
+        "n 1 → 1.5".to_string(),
+        format!("pixel {px} → rgb8 ({})", rgb8.join(", ")),
+        "max_depth 5, min_contribution 0.004, epsilon 0.0001, offset robust".to_string(),
+        "weight (1, 1, 1)".to_string(),
+    ] {
+        assert!(lines[0].contains(&want), "`{want}` in {}", lines[0]);
+    }
+    // Every line: the guides of its level, then its kind and depth, in the JSON's order.
+    for (line, (level, n)) in lines.iter().zip(&nodes) {
+        let head = format!("{} depth {}: ", n["kind"].as_str().unwrap(), n["depth"]);
+        let guide: String = line.chars().take_while(|c| "│├└─ ".contains(*c)).collect();
+        assert_eq!(guide.chars().count(), 3 * level, "{line}");
+        assert!(line[guide.len()..].starts_with(&head), "`{head}` at {line}");
+        if *level > 0 {
+            assert!(guide.ends_with("├─ ") || guide.ends_with("└─ "), "{line}");
+        }
+        if n["kind"] != "shadow" && n["pruned"].is_null() {
+            assert!(line.contains("colour ("), "{line}");
+        }
+        if let Some(reason) = n["pruned"].as_str() {
+            assert!(
+                line.contains(&format!("pruned: {}", reason.replace('_', " "))),
+                "{line}"
+            );
+        }
+        let hit = &n["hit"];
+        if n["kind"] == "shadow" {
+            let light = format!("light {}, ", n["light"]);
+            assert!(line.contains(&light), "{line}");
+            if n["blocked"] == true {
+                assert!(
+                    line.contains(&format!("blocked by #{} ", hit["object"])),
+                    "{line}"
+                );
+            } else if n["pruned"].is_null() {
+                assert!(line.contains("visible"), "{line}");
+            }
+        } else if hit.is_object() {
+            let entering = if hit["entering"] == true {
+                "entering"
+            } else {
+                "leaving"
+            };
+            assert!(
+                line.contains(&format!(
+                    "hit #{} {}",
+                    hit["object"],
+                    hit["object_type"].as_str().unwrap()
+                )),
+                "{line}"
+            );
+            assert!(line.contains(&format!("{}, t ", hit["material"])), "{line}");
+            assert!(line.contains(entering), "{line}");
+        } else if n["pruned"].is_null() {
+            assert!(line.contains("miss (background)"), "{line}");
+        }
+    }
+    // The last child of every node is drawn with └─, and the listing ends on one.
+    assert!(lines
+        .last()
+        .unwrap()
+        .trim_start_matches(['│', ' '])
+        .starts_with("└─ "));
+    // Both ways through the glass, with Snell's angles swapped.
+    assert!(text.contains("leaving, n 1.5 → 1, θ "), "{text}");
+    // The default format is still the JSON, byte for byte.
+    let default = ok(&["tree", &scene, "--pixel", &px]).stdout;
+    let json = ok(&["tree", &scene, "--pixel", &px, "--format", "json"]).stdout;
+    assert_eq!(default, json);
+}
+
+#[test]
+fn tree_format_text_shows_tir_self_hits_and_pruning() {
+    let (text, nodes) = text_and_json("total-internal-reflection");
+    assert_eq!(text.lines().count(), nodes.len());
+    assert!(text.contains("pruned: total internal reflection"), "{text}");
+    assert!(text.contains("→ TIR"), "{text}");
+    let (text, nodes) = text_and_json("epsilon");
+    assert_eq!(text.lines().count(), nodes.len());
+    assert!(text.contains("offset fixed"), "{text}");
+    assert!(text.contains("self-intersection"), "{text}");
+    let (text, _) = text_and_json("stopping");
+    assert!(text.contains("pruned: min contribution"), "{text}");
+    // Numbers are printed to 4 significant digits.
+    let (text, _) = text_and_json("classroom");
+    for token in text.split([' ', '(', ')', ',']) {
+        if let Ok(x) = token.parse::<f64>() {
+            let digits = token
+                .split('e')
+                .next()
+                .unwrap()
+                .chars()
+                .filter(char::is_ascii_digit)
+                .collect::<String>();
+            let significant = digits.trim_start_matches('0');
+            assert!(significant.len() <= 4 || x.fract() == 0.0, "{token}");
+        }
+    }
+}
