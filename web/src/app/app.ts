@@ -84,8 +84,18 @@ export class App {
   private sceneSeq = 0;
   private traceSeq = 0;
 
-  constructor(o: { catalog: LessonCatalog; search: string; view: UrlState; urlProblems: string[] }) {
+  private readonly workerFactory: (() => WorkerLike) | null;
+
+  constructor(o: {
+    catalog: LessonCatalog;
+    search: string;
+    view: UrlState;
+    urlProblems: string[];
+    /** Makes a tracer worker (tests pass fakes); by default a module worker running render/worker.ts. */
+    makeWorker?: () => WorkerLike;
+  }) {
     this.catalog = o.catalog;
+    this.workerFactory = o.makeWorker ?? null;
     const lab = parseLabState(o.search);
     this.labState = lab.state;
     this.simdPref = simdPreference(o.search);
@@ -129,6 +139,7 @@ export class App {
   }
 
   makeWorker(): WorkerLike {
+    if (this.workerFactory) return this.workerFactory();
     return new Worker(new URL("../render/worker.ts", import.meta.url), {
       type: "module",
       name: workerName("raytree", this.simdPref),

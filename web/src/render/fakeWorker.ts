@@ -14,6 +14,10 @@ export interface FakeWorkerOptions {
   manual?: boolean;
   /** Sent as "ready" right after construction (after a macrotask, even when manual). */
   build?: "simd" | "plain";
+  /** The scene info a load answers with (by default `{"scene": id}`). */
+  info?: (sceneJson: string, sceneId: number) => string;
+  /** The tree a trace answers with (by default `{"x", "y"}`). */
+  tree?: (x: number, y: number, options: string) => string;
 }
 
 export class FakeTracerWorker implements WorkerLike {
@@ -30,8 +34,10 @@ export class FakeTracerWorker implements WorkerLike {
   terminated = false;
   private scene = -1;
   private readonly manual: boolean;
+  private readonly opts: FakeWorkerOptions;
 
   constructor(opts: FakeWorkerOptions = {}) {
+    this.opts = opts;
     this.manual = opts.manual ?? false;
     const build = opts.build;
     if (build) setTimeout(() => this.emit({ type: "ready", build }), 0);
@@ -85,7 +91,7 @@ export class FakeTracerWorker implements WorkerLike {
       return {
         type: "loaded",
         sceneId: msg.sceneId,
-        info: JSON.stringify({ scene: msg.sceneId }),
+        info: this.opts.info?.(msg.sceneJson, msg.sceneId) ?? JSON.stringify({ scene: msg.sceneId }),
         warnings: "[]",
       };
     }
@@ -115,7 +121,11 @@ export class FakeTracerWorker implements WorkerLike {
         return { type: "mask-tile", generation: msg.generation, tile: msg.tile, rgba, count: w, ms: 1 };
       }
       case "trace":
-        return { type: "trace", requestId: msg.requestId, tree: JSON.stringify({ x: msg.x, y: msg.y }) };
+        return {
+          type: "trace",
+          requestId: msg.requestId,
+          tree: this.opts.tree?.(msg.x, msg.y, msg.options) ?? JSON.stringify({ x: msg.x, y: msg.y }),
+        };
       case "info":
         return { type: "info", requestId: msg.requestId, info: JSON.stringify({ camera: msg.camera }) };
       case "sweep-render": {

@@ -1,0 +1,68 @@
+// @vitest-environment happy-dom
+import { describe, expect, it } from "vitest";
+import { settle, TEST_LESSON, testApp } from "../app/testApp";
+import { TreePanel } from "./treePanel";
+
+function dom() {
+  document.body.innerHTML = `<section id="panel"><p id="status"></p><ul id="tree" role="tree"></ul>
+    <div id="details"></div><output id="px"></output><button id="ea"></button><button id="ca"></button></section>`;
+  const q = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
+  return {
+    panel: q<HTMLElement>("panel"),
+    tree: q<HTMLUListElement>("tree"),
+    status: q<HTMLElement>("status"),
+    details: q<HTMLElement>("details"),
+    pixel: q<HTMLOutputElement>("px"),
+    expandAll: q<HTMLButtonElement>("ea"),
+    collapseAll: q<HTMLButtonElement>("ca"),
+  };
+}
+
+async function withTree() {
+  const { app } = testApp();
+  const e = dom();
+  new TreePanel(app, e);
+  await app.openLesson(TEST_LESSON, [7, 8], (l) => l.sceneJson);
+  await settle();
+  return { app, e };
+}
+
+describe("TreePanel", () => {
+  it("one treeitem per node of the core's tree, with its kind, depth and header", async () => {
+    const { app, e } = await withTree();
+    const items = e.tree.querySelectorAll<HTMLLIElement>("[data-testid=ray-node]");
+    expect(items.length).toBe(app.state.flat.length);
+    expect(items[0]?.dataset.kind).toBe("primary");
+    expect(items[0]?.getAttribute("aria-level")).toBe("1");
+    expect(e.tree.dataset.treeState).toBe("ready");
+    expect(e.tree.dataset.pixel).toBe("7,8");
+    expect(e.pixel.textContent).toBe("7,8");
+    expect(e.status.textContent).toContain(`Pixel 7,8 → rgb8`);
+    expect(e.status.textContent).toContain(`${app.state.flat.length} rays`);
+    expect(e.details.textContent).toContain("primary, depth 0");
+  });
+
+  it("arrow keys walk the visible items; ArrowLeft collapses", async () => {
+    const { e } = await withTree();
+    const root = e.tree.querySelector<HTMLLIElement>("li[role=treeitem]");
+    if (!root) throw new Error("no root");
+    root.focus();
+    root.dispatchEvent(new KeyboardEvent("keydown", { key: "ArrowDown", bubbles: true }));
+    expect((document.activeElement as HTMLElement).dataset.nodeId).toBe("0.0");
+    const first = document.activeElement as HTMLLIElement;
+    first.dispatchEvent(new KeyboardEvent("keydown", { key: "ArrowUp", bubbles: true }));
+    expect(document.activeElement).toBe(root);
+    root.dispatchEvent(new KeyboardEvent("keydown", { key: "ArrowLeft", bubbles: true }));
+    expect(root.getAttribute("aria-expanded")).toBe("false");
+  });
+
+  it("a ray highlighted in a view is marked and its details shown", async () => {
+    const { app, e } = await withTree();
+    const id = app.state.flat[1]?.id ?? "";
+    app.setHighlight(id, true);
+    const li = document.getElementById(`node-${id.replace(/\./g, "-")}`);
+    expect(li?.classList.contains("hl")).toBe(true);
+    const n = app.state.flat[1]?.node;
+    expect(e.details.textContent).toContain(`${n?.kind}, depth ${n?.depth}`);
+  });
+});
