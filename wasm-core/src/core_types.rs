@@ -768,8 +768,9 @@ mod tests {
                 .position(|(a, b)| a != b)
                 .unwrap_or(have.lines().count().min(want.lines().count()));
             panic!(
-                "{} is stale: the Rust types it is generated from changed (first difference at \
-                 line {}: {:?} should be {:?}).\nRegenerate it with:\n    {REGENERATE}\n",
+                "{} is stale: the Rust types or the wasm API (wasm/src/lib.rs) it is generated \
+                 from changed (first difference at line {}: {:?} should be {:?}).\n\
+                 Regenerate it with:\n    {REGENERATE}\n",
                 OUT,
                 line + 1,
                 have.lines().nth(line).unwrap_or(""),
