@@ -21,10 +21,22 @@ export const TEST_INFO: SceneInfo = {
     tan_half_fov_y: Math.tan(Math.PI / 8),
   },
   lights: [{ position: [2, 3, 4], color: [1, 1, 1] }],
-  objects: [{ type: "sphere", center: [0, 0, 0], radius: 1, material: "glass" }],
+  scene_camera: { eye: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0], fov_y_deg: 45, width: 320, height: 240 },
+  objects: [{ type: "sphere", center: [0, 0, 0], radius: 1, material: "glass", thick: true }],
   render: { max_depth: 5, min_contribution: 0.004, epsilon: 0.0001, offset: "robust" },
+  terms: {
+    emission: true,
+    ambient: true,
+    diffuse: true,
+    specular: true,
+    shadows: true,
+    reflection: true,
+    transmission: true,
+  },
+  background: [0, 0, 0],
   bounds_min: [-1, -1, -1],
   bounds_max: [1, 1, 1],
+  primitives: 1,
 };
 
 /** The fixture tree, traced at (x, y) with the options' max_depth if they set one. */

@@ -1,30 +1,37 @@
-// Turning the core's error text (validation report JSON, Diagnostic[] JSON, or plain text) into lines.
-import type { Diagnostic, ValidationResult } from "./types";
+// The core's errors as the page shows them. Every throwing wasm call throws one shape, the JSON
+// of a `CoreError` {errors, warnings} (docs/wasm-api.md); anything else that fails (a wasm trap, a
+// worker that broke) arrives as plain text and is shown as one line.
+import type { CoreError, Diagnostic } from "./types";
 
 export interface ErrorReport {
   errors: Diagnostic[];
   warnings: Diagnostic[];
-  /** Text that was not a diagnostic (e.g. a worker failure). */
+  /** Text that was not a CoreError (e.g. a worker failure). */
   text: string | null;
 }
 
 const isDiag = (d: unknown): d is Diagnostic =>
   !!d && typeof d === "object" && typeof (d as Diagnostic).message === "string";
 
-export function parseErrorText(text: string): ErrorReport {
+/** A CoreError's JSON, or null when `text` is something else. */
+export function parseCoreError(text: string): CoreError | null {
+  let v: unknown;
   try {
-    const v: unknown = JSON.parse(text);
-    if (Array.isArray(v) && v.every(isDiag)) return { errors: v, warnings: [], text: null };
-    if (v && typeof v === "object" && "errors" in v) {
-      const r = v as ValidationResult;
-      const errors = Array.isArray(r.errors) ? r.errors.filter(isDiag) : [];
-      const warnings = Array.isArray(r.warnings) ? r.warnings.filter(isDiag) : [];
-      if (errors.length || warnings.length) return { errors, warnings, text: null };
-    }
+    v = JSON.parse(text);
   } catch {
-    // not JSON: plain text below
+    return null;
   }
-  return { errors: [], warnings: [], text };
+  if (!v || typeof v !== "object" || Array.isArray(v)) return null;
+  const { errors, warnings } = v as Partial<CoreError>;
+  if (!Array.isArray(errors) || !Array.isArray(warnings)) return null;
+  if (!errors.every(isDiag) || !warnings.every(isDiag)) return null;
+  if (errors.length === 0 && warnings.length === 0) return null;
+  return { errors, warnings };
+}
+
+export function parseErrorText(text: string): ErrorReport {
+  const e = parseCoreError(text);
+  return e ? { ...e, text: null } : { errors: [], warnings: [], text };
 }
 
 export function diagnosticText(d: Diagnostic): string {

@@ -1,7 +1,7 @@
 // The core's validate() on the page's own thread (the scene editor checks every edit with it; the
 // workers only ever load scenes that passed). Loads the plain wasm build once, on first use.
-import type { ValidationResult } from "../core/types";
-import init, { validate } from "../wasm-pkg/raytree_wasm.js";
+import type { ValidationResult, WasmModule } from "../core/types";
+import init, * as api from "../wasm-pkg/raytree_wasm.js";
 import wasmUrl from "../wasm-pkg/raytree_wasm_bg.wasm?url";
 
 let ready: Promise<unknown> | null = null;
@@ -9,5 +9,6 @@ let ready: Promise<unknown> | null = null;
 export async function validateScene(text: string): Promise<ValidationResult> {
   ready ??= init({ module_or_path: wasmUrl });
   await ready;
-  return JSON.parse(validate(text)) as ValidationResult;
+  const core: WasmModule = api;
+  return JSON.parse(core.validate(text)) as ValidationResult;
 }

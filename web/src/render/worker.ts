@@ -1,15 +1,22 @@
 /// <reference lib="webworker" />
 // A tracer worker: owns one wasm Tracer, renders tiles and traces pixels on request.
 
+import type { WasmModule } from "../core/types";
 import { countMask, maskToRgba } from "../labs/mask";
+import * as plainApi from "../wasm-pkg/raytree_wasm.js";
 import initPlain, { Tracer as PlainTracer } from "../wasm-pkg/raytree_wasm.js";
 import plainUrl from "../wasm-pkg/raytree_wasm_bg.wasm?url";
+import * as simdApi from "../wasm-pkg-simd/raytree_wasm.js";
 import initSimd, { Tracer as SimdTracer } from "../wasm-pkg-simd/raytree_wasm.js";
 import simdUrl from "../wasm-pkg-simd/raytree_wasm_bg.wasm?url";
 import { type FromWorker, failureFor, type ToWorker } from "./protocol";
 import { chooseBuild, type WasmBuild } from "./simd";
 
 declare const self: DedicatedWorkerGlobalScope;
+
+// Both builds' bindings are what the core's generated API declares (tsc fails when they drift).
+const checkedApis: WasmModule[] = [plainApi, simdApi];
+void checkedApis;
 
 // The SIMD build when the browser validates a v128 instruction, else the plain one; the worker's
 // name may force either ("…simd=0" / "…simd=1", see simd.ts). Both builds export the same API.
