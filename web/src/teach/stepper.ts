@@ -11,6 +11,7 @@ import { colour } from "../inspect/treeText";
 import {
   clampStep,
   deriveSteps,
+  PHASE_TEXT,
   PSEUDO_CODE,
   pendingAt,
   type Step,
@@ -70,6 +71,7 @@ export class Stepper {
   private readonly counter: HTMLElement;
   private readonly titleEl: HTMLElement;
   private readonly textEl: HTMLElement;
+  private readonly phaseEl: HTMLElement;
   private readonly formulaEl: HTMLElement;
   private readonly stackEl: HTMLOListElement;
   private readonly codeEl: HTMLElement;
@@ -108,6 +110,7 @@ export class Stepper {
     bar.append(this.counter);
     this.titleEl = el("h4", { class: "step-title", "data-testid": "step-title" });
     this.textEl = el("p", { class: "step-text", "data-testid": "step-text" });
+    this.phaseEl = el("p", { class: "step-phase muted", "data-testid": "step-phase" });
     this.formulaEl = el("div", { class: "step-formula", "data-testid": "step-formula" });
     this.stackEl = el("ol", { class: "call-stack", "data-testid": "call-stack" });
     this.stackEl.setAttribute("aria-label", "Call stack");
@@ -129,7 +132,7 @@ export class Stepper {
       const left = el("div", { class: "step-main" });
       const sh = el("h5");
       sh.textContent = "Call stack (innermost first)";
-      left.append(this.textEl, sh, this.stackEl);
+      left.append(this.textEl, this.phaseEl, sh, this.stackEl);
       const right = el("div", { class: "step-side" });
       const ch = el("h5");
       ch.textContent = "getColor (the line executing is marked)";
@@ -298,6 +301,7 @@ export class Stepper {
     root.dataset.steps = String(n);
     root.dataset.nodeId = s?.nodeId ?? "";
     root.dataset.kind = s?.kind ?? "";
+    root.dataset.phase = s?.phase ?? "";
     root.dataset.line = s ? String(s.line) : "";
     root.classList.toggle("active", !!s);
     for (const [a, b] of this.buttons) {
@@ -313,6 +317,7 @@ export class Stepper {
       this.counter.textContent = "";
       this.titleEl.textContent = "Select a pixel, then step through its computation.";
       this.textEl.textContent = "";
+      this.phaseEl.replaceChildren();
       this.formulaEl.replaceChildren();
       this.stackEl.replaceChildren();
       this.markLine(null);
@@ -324,6 +329,7 @@ export class Stepper {
         ? "Press Step ▶ to follow the recursion"
         : `Press Step ▶ (N) to follow getColor for pixel ${this.tree?.pixel.join(",") ?? ""}, one operation at a time.`;
       this.textEl.textContent = "";
+      this.phaseEl.replaceChildren();
       this.formulaEl.replaceChildren();
       this.stackEl.replaceChildren();
       this.markLine(null);
@@ -334,6 +340,11 @@ export class Stepper {
     this.titleEl.title = s.text;
     if (this.opts.minimal) return;
     this.textEl.textContent = s.text;
+    this.phaseEl.replaceChildren(
+      "In the core: ",
+      el("code", {}, s.phase),
+      ` (tracer.rs) — ${PHASE_TEXT[s.phase]}.`,
+    );
     renderTex(this.formulaEl, s.tex);
     this.formulaEl.dataset.tex = s.tex;
     this.stackEl.replaceChildren();

@@ -1,3 +1,4 @@
+import { readFileSync } from "node:fs";
 import { describe, expect, it } from "vitest";
 import type { RayTree } from "../core/types";
 import { flatten } from "../inspect/treeText";
@@ -6,6 +7,7 @@ import {
   clampStep,
   deriveSteps,
   nodeOrder,
+  PHASES,
   PSEUDO_CODE,
   pendingAt,
   stepOut,
@@ -135,5 +137,21 @@ describe("texNum", () => {
     expect(texNum(2.5e-6, 3)).toBe("2.5\\times10^{-6}");
     expect(texNum(0.5)).toBe("0.5");
     expect(texNum(null)).toBe("\\text{—}");
+  });
+});
+
+describe("phases", () => {
+  it("every step names a phase, and every phase is a function of the core's tracer.rs", () => {
+    const tracer = readFileSync(new URL("../../../wasm-core/src/tracer.rs", import.meta.url), "utf8");
+    for (const p of PHASES) expect(tracer, `fn ${p} in tracer.rs`).toMatch(new RegExp(`\\bfn ${p}\\b`));
+    const script = deriveSteps(tirTree as unknown as RayTree);
+    const used = new Set(script.steps.map((s) => s.phase));
+    for (const s of script.steps) expect(PHASES).toContain(s.phase);
+    // the TIR pixel's script goes through every phase
+    expect([...used].sort()).toEqual([...PHASES].sort());
+    // the recursive calls are made by cast_child, the outermost call is get_color itself
+    const calls = script.steps.filter((s) => s.kind === "call");
+    expect(calls[0]?.phase).toBe("get_color");
+    for (const c of calls.slice(1)) expect(c.phase).toBe("cast_child");
   });
 });

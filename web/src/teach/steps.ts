@@ -46,6 +46,49 @@ export type StepKind =
   | "accumulate"
   | "return";
 
+/**
+ * The phase of the core's `get_color` a step happens in: the names of the functions in
+ * wasm-core/src/tracer.rs (a test checks that each one exists there), so the stepper and the
+ * source read alike.
+ */
+export type Phase = "get_color" | "orient_hit" | "shade_local" | "cast_shadow_ray" | "cast_child";
+
+export const PHASES: readonly Phase[] = [
+  "get_color",
+  "orient_hit",
+  "shade_local",
+  "cast_shadow_ray",
+  "cast_child",
+];
+
+/** What each phase computes, as the stepper says it. */
+export const PHASE_TEXT: Record<Phase, string> = {
+  get_color: "the closest hit of the ray, or the background; the sum of the terms",
+  orient_hit: "the lecture's rules at the hit: N toward the ray's start, entering, n_in/n_out, Snell's law",
+  shade_local: "the local terms: emission, ambient, and diffuse + specular of every lit light",
+  cast_shadow_ray: "a shadow ray toward one light: is anything in the way?",
+  cast_child: "a reflected or transmitted child: the stop test, the recursive call, the weighting",
+};
+
+const PHASE_OF: Record<StepKind, Phase> = {
+  call: "get_color",
+  cast: "get_color",
+  hit: "get_color",
+  miss: "get_color",
+  return: "get_color",
+  normal: "orient_hit",
+  snell: "orient_hit",
+  tir: "orient_hit",
+  emission: "shade_local",
+  ambient: "shade_local",
+  "light-behind": "shade_local",
+  diffuse: "shade_local",
+  specular: "shade_local",
+  shadow: "cast_shadow_ray",
+  prune: "cast_child",
+  accumulate: "cast_child",
+};
+
 /** One getColor frame on the call stack. */
 export interface Frame {
   nodeId: string;
@@ -60,6 +103,8 @@ export interface Frame {
 export interface Step {
   index: number;
   kind: StepKind;
+  /** The phase of the core's get_color this step is in (its function name in tracer.rs). */
+  phase: Phase;
   /** The node whose ray this step is about (highlighted in the views and the tree). */
   nodeId: string;
   /** The pseudo-code line executing (1-based, PSEUDO_CODE). */
@@ -124,8 +169,9 @@ export function deriveSteps(tree: RayTree): StepScript {
   const maxDepth = settings.max_depth;
   const steps: Step[] = [];
   const stack: Frame[] = [];
-  const push = (s: Omit<Step, "index" | "frames">, frames: Frame[] = stack) => {
-    steps.push({ ...s, index: steps.length, frames: frames.map((f) => ({ ...f })) });
+  const push = (s: Omit<Step, "index" | "frames" | "phase"> & { phase?: Phase }, frames: Frame[] = stack) => {
+    const phase = s.phase ?? PHASE_OF[s.kind];
+    steps.push({ ...s, phase, index: steps.length, frames: frames.map((f) => ({ ...f })) });
   };
   const frameOf = (n: RayNode, id: string): Frame => ({
     nodeId: id,
@@ -320,9 +366,10 @@ export function deriveSteps(tree: RayTree): StepScript {
         });
         continue;
       }
-      // A recursive call.
+      // A recursive call, made by cast_child.
       push({
         kind: "call",
+        phase: "cast_child",
         nodeId: cid,
         line: callLine,
         title: `Recursive call: getColor(${refl ? "R'" : "T'"}, ${frame.rDepth - 1}, w·${refl ? "k_s" : "k_t"})`,
