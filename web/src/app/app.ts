@@ -1,17 +1,20 @@
 // The app's one shared object: its state (a Store every panel subscribes to), the workers, and the
 // few commands that change more than one panel's part (open a lesson, load a scene, select a pixel,
-// change the settings). Panels own their DOM and listeners and are given this object; nothing here
+// change the settings). Panels own their DOM and listeners; each part declares what it needs of the
+// page (inspect/host.ts, teach/host.ts, labs/labHost.ts) and this object provides it. Nothing here
 // touches the DOM except the URL.
 
 import { errorLines } from "../core/errors";
 import type { Diagnostic, RayTree, RenderSettings, SceneInfo, TracerOptions } from "../core/types";
-import { type FlatNode, flatten } from "../inspect/treeText";
+import type { InspectHost, InspectState } from "../inspect/host";
+import { flatten } from "../inspect/treeText";
 import { type LabState, labParams, parseLabState, withParams } from "../labs/labState";
 import { Store } from "../lib/store";
-import { emptyState, serializeState, tracerOptions, type UrlState } from "../lib/urlState";
+import { emptyState, optionsJsonOf, serializeState, tracerOptions, type UrlState } from "../lib/urlState";
 import { RenderPool } from "../render/pool";
 import type { WorkerLike } from "../render/protocol";
 import { simdPreference, workerName } from "../render/simd";
+import type { TeachHost, TeachState } from "../teach/host";
 import type { Lesson, LessonCatalog } from "../teach/lessons";
 import { withLessonSettings } from "../teach/lessonView";
 
@@ -26,50 +29,23 @@ export interface Problems {
   url: string[];
 }
 
-/** A scene the workers have loaded: its id in every worker and what the core reports of it. */
-export interface LoadedScene {
-  id: number;
-  info: SceneInfo;
-}
-
-export interface AppState {
-  /** The view's state, as the URL holds it (urlState.ts). */
-  view: UrlState;
-  lesson: Lesson | null;
+/**
+ * The page's state: what the inspection panels read (inspect/host.ts), what the teaching panels
+ * read (teach/host.ts), and the app's own part.
+ */
+export interface AppState extends InspectState, TeachState {
   /** The scene text in use: the lesson's, or the user's edit from the scene box. */
   sceneJson: string;
-  /** The scene text is not the lesson's own (an edit, kept per lesson). */
-  customScene: boolean;
-  /** A preset scene of a lab is open: its title and summary replace the lesson's. */
-  preset: { title: string; summary: string } | null;
-  /** Set once the workers have loaded the scene text; null while loading or when it failed. */
-  scene: LoadedScene | null;
-  /** loading → ready, or error (the scene has errors: `problems.load`). */
-  sceneState: "none" | "loading" | "ready" | "error";
-  /** The selected pixel's ray tree (from the core) and its depth-first flattening. */
-  tree: RayTree | null;
-  flat: FlatNode[];
-  /** What the tree panel says when there is no tree (or above it). */
-  treeStatus: string;
-  treeState: "none" | "loading" | "ready" | "error";
-  /** The options JSON the tree was traced with and how long the trace took (ms), for tests and tools. */
-  treeTrace: { options: string; ms: number } | null;
-  /** The ray (a FlatNode id) under the pointer or focused in the panel. */
-  highlight: string | null;
-  /** Whether the highlight came from a view (the panel then reveals the row). */
-  highlightFromView: boolean;
   problems: Problems;
-  /** Counts requests to render again with unchanged settings (a settings field committed as it was). */
-  refreshes: number;
 }
 
 /** The options the view renders with, as the workers receive them: equal strings, equal options. */
-export const optionsKey = (s: Readonly<AppState>): string => JSON.stringify(tracerOptions(s.view));
+export const optionsKey = (s: Readonly<AppState>): string => optionsJsonOf(s.view);
 
 const sameNumber = (a: number, b: number | undefined) =>
   b !== undefined && Math.abs(a - b) <= 1e-7 * Math.max(1, Math.abs(b));
 
-export class App {
+export class App implements InspectHost, TeachHost {
   readonly store: Store<AppState>;
   readonly catalog: LessonCatalog;
   /** The labs' part of the URL (lab=epsilon|speed, preset, highlight, sweep=small; labState.ts). */

@@ -3,12 +3,12 @@
 // `data-render-state` on the canvas is "rendering", "done" (the full-resolution frame is complete)
 // or "error"; `data-coarse` tells whether the coarse frame ran.
 
-import { type App, optionsKey } from "../app/app";
 import { errorLines } from "../core/errors";
 import type { SceneInfo } from "../core/types";
 import { paintMessage, renderFrame } from "../render/frame";
 import { balancedTiles, coarsePass } from "../render/schedule";
 import { type DrawnSegment, drawTree, pick } from "./draw";
+import { type InspectHost, optionsOf } from "./host";
 import { drawOptions, type RayFocus, sizeOverlay } from "./overlay";
 import { num } from "./treeText";
 
@@ -36,7 +36,7 @@ export class ImageView {
   onRenderError: (lines: string[]) => void = () => {};
 
   constructor(
-    private readonly app: App,
+    private readonly app: InspectHost,
     private readonly e: ImageViewElements,
     private readonly focus: RayFocus,
   ) {
@@ -66,7 +66,7 @@ export class ImageView {
         this.render();
       },
     );
-    s.watch(optionsKey, () => this.render());
+    s.watch(optionsOf, () => this.render());
     s.watch(
       (st) => st.refreshes,
       () => this.render(),

@@ -3,7 +3,6 @@
 // keys orbit; Home resets. A drag renders coarse frames and the full frame when it ends; a full
 // frame waits for the main image's frame (which has the cores first).
 
-import { type App, optionsKey } from "../app/app";
 import { errorLines } from "../core/errors";
 import type { CameraInfo, CameraSpec, SceneInfo, Vec3 } from "../core/types";
 import type { Orbit } from "../lib/urlState";
@@ -11,6 +10,7 @@ import { paintMessage, renderFrame } from "../render/frame";
 import { makeTiles } from "../render/tiles";
 import { cameraFrame, orbitCamera, orbitOf } from "./camera";
 import { type DrawnSegment, drawSceneSchematic, drawTree, pick } from "./draw";
+import { type InspectHost, optionsOf } from "./host";
 import { drawOptions, type RayFocus, sizeOverlay } from "./overlay";
 
 /** The inspection image's longer side, in pixels. */
@@ -51,7 +51,7 @@ export class InspectView {
   private refineTimer = 0;
 
   constructor(
-    private readonly app: App,
+    private readonly app: InspectHost,
     private readonly e: InspectViewElements,
     private readonly focus: RayFocus,
     /** Whether the main image is rendering its full frame. */
@@ -83,7 +83,7 @@ export class InspectView {
         this.render(false);
       },
     );
-    s.watch(optionsKey, () => this.render(false));
+    s.watch(optionsOf, () => this.render(false));
     this.listen();
     new ResizeObserver(() => this.drawOverlay()).observe(e.stack);
   }

@@ -2,8 +2,8 @@
 // as in the WAI-ARIA tree pattern), its header line, and the selected ray's details. Hovering or
 // focusing a row highlights that ray in both views; a ray highlighted in a view is revealed here.
 
-import type { App, AppState } from "../app/app";
 import type { RayNode, RayTree, Vec3 } from "../core/types";
+import type { InspectHost, InspectState } from "./host";
 import { showRayDetails, termsLine } from "./rayDetails";
 import { colour, type FlatNode, findNode, num, summary } from "./treeText";
 
@@ -61,7 +61,7 @@ export function treeHeader(t: RayTree, rays: number): string {
 
 export class TreePanel {
   constructor(
-    private readonly app: App,
+    private readonly app: InspectHost,
     private readonly e: TreePanelElements,
   ) {
     const s = app.store;
@@ -91,13 +91,13 @@ export class TreePanel {
     this.listen();
   }
 
-  private showStatus(st: Readonly<AppState>): void {
+  private showStatus(st: Readonly<InspectState>): void {
     const { status } = this.e;
     status.textContent = st.tree ? treeHeader(st.tree, st.flat.length) : st.treeStatus;
     status.hidden = status.textContent === "";
   }
 
-  private build(st: Readonly<AppState>): void {
+  private build(st: Readonly<InspectState>): void {
     const { tree: treeEl, details } = this.e;
     treeEl.replaceChildren();
     details.replaceChildren();

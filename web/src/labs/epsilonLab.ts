@@ -5,11 +5,11 @@
 import type { OffsetMethod } from "../core/types";
 import { el } from "../lib/dom";
 import { LabPool } from "../render/labPool";
+import { maskCountText } from "../render/mask";
 import { makeTiles } from "../render/tiles";
 import type { LabHost } from "./labHost";
 import { type LabState, labParams } from "./labState";
 import { EPSILON_SCALE, formatEpsilon, positionToValue, valueToPosition } from "./logSlider";
-import { maskCountText } from "./mask";
 import { loadPresets, type Preset } from "./presets";
 import "./labs.css";
 

@@ -62,3 +62,13 @@ export class Store<S extends object> {
     });
   }
 }
+
+/**
+ * What a panel sees of a store whose state has at least the fields `S`: the panels of a part
+ * declare the state they read (e.g. `InspectState`), and the app's store, whose state has them
+ * all, is given to each of them as this.
+ */
+export interface Watchable<S extends object> {
+  readonly state: Readonly<S>;
+  watch<T>(select: (s: Readonly<S>) => T, onChange: (value: T, previous: T) => void): () => void;
+}

@@ -163,3 +163,6 @@ export function tracerOptions(state: UrlState): TracerOptions {
   >;
   return o;
 }
+
+/** The view's tracer options as the workers receive them (equal strings, equal options). */
+export const optionsJsonOf = (view: UrlState): string => JSON.stringify(tracerOptions(view));

@@ -2,13 +2,13 @@
 // A tracer worker: owns one wasm Tracer, renders tiles and traces pixels on request.
 
 import type { WasmModule } from "../core/types";
-import { countMask, maskToRgba } from "../labs/mask";
 import * as plainApi from "../wasm-pkg/raytree_wasm.js";
 import initPlain, { Tracer as PlainTracer } from "../wasm-pkg/raytree_wasm.js";
 import plainUrl from "../wasm-pkg/raytree_wasm_bg.wasm?url";
 import * as simdApi from "../wasm-pkg-simd/raytree_wasm.js";
 import initSimd, { Tracer as SimdTracer } from "../wasm-pkg-simd/raytree_wasm.js";
 import simdUrl from "../wasm-pkg-simd/raytree_wasm_bg.wasm?url";
+import { countMask, maskToRgba } from "./mask";
 import { type FromWorker, failureFor, type ToWorker } from "./protocol";
 import { chooseBuild, type WasmBuild } from "./simd";
 

@@ -1,7 +1,7 @@
 // The lesson header and panel: the lesson menu, the title and summary (or an open preset's), the
 // lesson list, text and question (lessonView.ts), and the page title.
 
-import type { App } from "../app/app";
+import type { TeachHost } from "./host";
 import type { Lesson } from "./lessons";
 import { LessonView } from "./lessonView";
 
@@ -20,7 +20,7 @@ export class LessonPanel {
   private readonly view: LessonView;
 
   constructor(
-    private readonly app: App,
+    private readonly app: TeachHost,
     private readonly e: LessonPanelElements,
     /** Opens a lesson as choosing it in the menu does. */
     open: (l: Lesson | null) => void,

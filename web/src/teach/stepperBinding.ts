@@ -1,10 +1,10 @@
 // The stepper follows the selected pixel's tree: the same pixel keeps its step (e.g. `step=` from a
 // link, or new settings), a new pixel starts again at step 0 while stepping; the step is in the view.
 
-import type { App } from "../app/app";
+import type { TeachHost } from "./host";
 import type { Stepper } from "./stepper";
 
-export function followTree(app: App, stepper: Stepper): void {
+export function followTree(app: TeachHost, stepper: Stepper): void {
   app.store.watch(
     (st) => st.tree,
     (t, prev) => {
