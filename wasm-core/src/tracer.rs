@@ -6,18 +6,30 @@
 //! specular·Ii·max(0,R·V)^shininess, plus specular·colour(reflected) and
 //! transmission·colour(transmitted). A ray kind is cast only when its coefficient is non-zero
 //! and its term is switched on.
+//!
+//! `get_color` is the lecture's pseudo-code; its phases, in evaluation order (the order of the
+//! recorder's events):
+//! - `orient_hit`: at the closest hit, the normal toward the ray's start, `entering`, n_in/n_out,
+//!   Snell's law when the material transmits, and which rays this hit casts;
+//! - `shade_local`: emission + ambient, and per light diffuse + specular where the light is in
+//!   front of the surface and, with shadows on, its `cast_shadow_ray` is unblocked;
+//! - `cast_child`, for the reflected then the transmitted child: the stop test, the recursive
+//!   `get_color` from the offset origin, and the weighting by the child's coefficient.
+//!
+//! The phases are `#[inline(always)]`: the render compiles to one function per recorder, as if
+//! they were written out in `get_color`.
 
 use crate::camera::Camera;
-use crate::geometry::Ray;
+use crate::geometry::{GeomHit, Ray};
 use crate::offset::offset_origin;
-use crate::optics::{reflect, refract};
+use crate::optics::{reflect, refract, Refraction};
 use crate::options::{OffsetMethod, RenderOptions};
 use crate::phong::specular_power;
 use crate::real::{max_elem, max_r, Real, V3};
 use crate::recorder::{
     HitEvent, PruneReason, PrunedEvent, RayEvent, RayKind, Recorder, ShadowEvent, Spawn, Terms,
 };
-use crate::scene::Scene;
+use crate::scene::{Light, Material, Scene};
 use crate::stats::RayCounts;
 
 /// A shadow ray stops this fraction short of its light, so a surface right at the light's
@@ -35,6 +47,42 @@ pub struct Tracer<'a> {
 #[inline]
 fn any_positive(c: V3) -> bool {
     max_elem(c) > 0.0
+}
+
+/// A hit after the lecture's rules (`orient_hit`): what every term of the ray's colour is
+/// computed from. Local frame.
+struct Shading<'a> {
+    /// The ray's (unit) direction.
+    d: V3,
+    /// The hit point and its per-component error bound.
+    p: V3,
+    p_error: V3,
+    /// Unit normal toward the ray's start (`n · d ≤ 0`).
+    n: V3,
+    m: &'a Material,
+    /// Where this hit's secondary rays are recorded as leaving from.
+    spawn: Spawn,
+    /// Snell's law at the hit, when the material transmits and the term is on.
+    refraction: Option<Refraction>,
+    use_diffuse: bool,
+    use_specular: bool,
+    /// A reflected child is cast or pruned (specular non-zero, reflection on).
+    reflects: bool,
+    /// `p` offset to the side of `n`, where shadow and reflected rays leave (they share it);
+    /// `p` itself when neither is cast.
+    front_origin: V3,
+}
+
+/// A reflected or transmitted child of a hit, before the stop test.
+struct Child {
+    kind: RayKind,
+    /// The child's coefficient: specular for the reflected child, transmission for the
+    /// transmitted one. The child's weight is the parent's times `k`; its colour is scaled by `k`.
+    k: V3,
+    /// Its start, already offset to its side of the surface.
+    origin: V3,
+    /// `None` under total internal reflection.
+    dir: Option<V3>,
 }
 
 impl<'a> Tracer<'a> {
@@ -61,18 +109,8 @@ impl<'a> Tracer<'a> {
         self.get_color(&ray, RayKind::Primary, 0, V3::ONE, None, rec, counts)
     }
 
-    /// Why a child of a ray at `depth` with weight `w` is not cast, if it is not.
-    #[inline]
-    fn stop_reason(&self, depth: u32, w: V3) -> Option<PruneReason> {
-        if depth >= self.opts.max_depth {
-            Some(PruneReason::MaxDepth)
-        } else if max_elem(w) < self.opts.min_contribution {
-            Some(PruneReason::MinContribution)
-        } else {
-            None
-        }
-    }
-
+    /// The colour of `ray`, a ray of kind `kind` at recursion depth `depth` (0 for a primary ray)
+    /// whose colour will be scaled by `weight` on its way to the pixel.
     #[allow(clippy::too_many_arguments)]
     pub fn get_color<R: Recorder>(
         &self,
@@ -84,8 +122,6 @@ impl<'a> Tracer<'a> {
         rec: &mut R,
         counts: &mut RayCounts,
     ) -> V3 {
-        let scene = self.scene;
-        let opts = self.opts;
         if R::ENABLED {
             rec.begin(&RayEvent {
                 kind,
@@ -96,17 +132,59 @@ impl<'a> Tracer<'a> {
                 weight,
             });
         }
-        let Some((hit, prim_index)) =
-            scene.closest_hit_with(ray, Real::INFINITY, self.conservative)
+        let scene = self.scene;
+        // The closest intersection, if any; a miss is the background.
+        let Some((hit, prim)) = scene.closest_hit_with(ray, Real::INFINITY, self.conservative)
         else {
             rec.end(scene.background, None);
             return scene.background;
         };
-        let prim = &scene.prims[prim_index as usize];
-        let object = &scene.objects[prim.object as usize];
+        // At the hit: N toward the ray's start, `entering`, Snell's law.
+        let at = self.orient_hit(ray, hit, prim, rec);
+        // Emission + ambient + diffuse and specular of every unblocked light.
+        let mut terms = self.shade_local(&at, depth, rec, counts);
+        // The recursive term: reflected, then transmitted.
+        if at.reflects {
+            let child = Child {
+                kind: RayKind::Reflected,
+                k: at.m.specular,
+                origin: at.front_origin,
+                dir: Some(reflect(at.d, at.n)),
+            };
+            terms.reflected = self.cast_child(child, &at, depth, weight, rec, counts);
+        }
+        if let Some(refr) = at.refraction {
+            let child = Child {
+                kind: RayKind::Transmitted,
+                k: at.m.transmission,
+                // The transmitted ray leaves on the far side of the surface.
+                origin: self.offset(at.p, at.p_error, -at.n),
+                dir: refr.dir,
+            };
+            terms.transmitted = self.cast_child(child, &at, depth, weight, rec, counts);
+        }
+        let color = terms.sum();
+        rec.end(color, Some(&terms));
+        color
+    }
+
+    /// The lecture's rules at the closest hit of `ray` (primitive `prim`): the normal toward the
+    /// ray's start and `entering`, n_in/n_out (1 and the material's ior, swapped when leaving),
+    /// Snell's law when the material transmits; records the hit. Then which rays the hit casts,
+    /// and the offset origin its shadow and reflected rays share.
+    #[inline(always)]
+    fn orient_hit<R: Recorder>(
+        &self,
+        ray: &Ray,
+        hit: GeomHit,
+        prim: u32,
+        rec: &mut R,
+    ) -> Shading<'a> {
+        let scene = self.scene;
+        let opts = self.opts;
+        let object = &scene.objects[scene.prims[prim as usize].object as usize];
         let m = &scene.materials[object.material as usize];
         let d = ray.dir;
-        // The lecture's two rules at every hit: the normal toward the ray's start, and `entering`.
         let (entering, n) = hit.facing(d);
         let (n_in, n_out) = if entering { (1.0, m.ior) } else { (m.ior, 1.0) };
         let transmits = opts.terms.transmission && any_positive(m.transmission);
@@ -115,28 +193,14 @@ impl<'a> Tracer<'a> {
             rec.hit(&HitEvent {
                 hit,
                 normal: n,
-                prim: prim_index,
+                prim,
                 entering,
                 n_in,
                 n_out,
                 refraction,
             });
         }
-
         let p = hit.point;
-        // Every secondary ray of this hit leaves from `p`; the record says from where and how.
-        let spawn = Spawn {
-            surface_point: p,
-            method: opts.offset,
-            prim: prim_index,
-        };
-        let mut terms = Terms::default();
-        if opts.terms.emission {
-            terms.emission = m.emission;
-        }
-        if opts.terms.ambient {
-            terms.ambient = m.ambient * scene.ambient;
-        }
         let use_diffuse = opts.terms.diffuse && any_positive(m.diffuse);
         let use_specular = opts.terms.specular && any_positive(m.specular);
         let reflects = opts.terms.reflection && any_positive(m.specular);
@@ -144,158 +208,207 @@ impl<'a> Tracer<'a> {
         let casts_shadows =
             opts.terms.shadows && (use_diffuse || use_specular) && !scene.lights.is_empty();
         let front_origin = if casts_shadows || reflects {
-            offset_origin(p, hit.p_error, n, opts.offset, opts.epsilon)
+            self.offset(p, hit.p_error, n)
         } else {
             p
         };
-        if use_diffuse || use_specular {
-            let v = -d;
-            let shadow_origin = if opts.terms.shadows { front_origin } else { p };
-            for (i, light) in scene.lights.iter().enumerate() {
-                let to_light = light.position - p;
-                let dist = to_light.length();
-                let l = to_light / dist;
-                let n_dot_l = n.dot(l);
-                if !(n_dot_l > 0.0) {
-                    // The light is behind the surface: no diffuse or specular from it, no ray needed.
-                    if R::ENABLED && opts.terms.shadows {
-                        rec.shadow(&ShadowEvent {
-                            light: i,
-                            depth,
-                            origin: shadow_origin,
-                            dir: l,
-                            spawn,
-                            light_distance: dist,
-                            blocker: None,
-                            arriving: V3::ZERO,
-                            pruned: Some(PruneReason::LightBehindSurface),
-                        });
-                    }
-                    continue;
-                }
-                let mut visible = true;
-                if opts.terms.shadows {
-                    let to = light.position - shadow_origin;
-                    let s_dist = to.length();
-                    let s_ray = Ray {
-                        origin: shadow_origin,
-                        dir: to / s_dist,
-                    };
-                    let t_max = s_dist * (1.0 - SHADOW_STOP_SHORT);
-                    counts.shadow += 1;
-                    if R::ENABLED {
-                        // The inspector wants the nearest blocker to draw; `blocked` is the same
-                        // predicate as the render's any-hit test.
-                        let blocker = scene.closest_hit_with(&s_ray, t_max, self.conservative);
-                        visible = blocker.is_none();
-                        rec.shadow(&ShadowEvent {
-                            light: i,
-                            depth,
-                            origin: shadow_origin,
-                            dir: s_ray.dir,
-                            spawn,
-                            light_distance: s_dist,
-                            blocker,
-                            arriving: if visible { light.color } else { V3::ZERO },
-                            pruned: None,
-                        });
-                    } else {
-                        visible = !scene.any_hit_with(&s_ray, t_max, self.conservative);
-                    }
-                }
-                if visible {
-                    if use_diffuse {
-                        terms.diffuse += m.diffuse * light.color * n_dot_l;
-                    }
-                    if use_specular {
-                        let r = 2.0 * n_dot_l * n - l;
-                        let r_dot_v = max_r(r.dot(v), 0.0);
-                        // max(0, R·V)^shininess is 0 when R·V ≤ 0, except 0^0 = 1: skip only the
-                        // power that cannot contribute.
-                        if r_dot_v > 0.0 || m.shininess == 0.0 {
-                            terms.specular +=
-                                m.specular * light.color * specular_power(r_dot_v, m.shininess);
-                        }
-                    }
-                }
-            }
+        Shading {
+            d,
+            p,
+            p_error: hit.p_error,
+            n,
+            m,
+            // Every secondary ray of this hit leaves from `p`; the record says from where and how.
+            spawn: Spawn {
+                surface_point: p,
+                method: opts.offset,
+                prim,
+            },
+            refraction,
+            use_diffuse,
+            use_specular,
+            reflects,
+            front_origin,
         }
+    }
 
-        // The recursive term: reflected, then transmitted.
-        if reflects {
-            let w = weight * m.specular;
-            let dir = reflect(d, n);
-            let origin = front_origin;
-            match self.stop_reason(depth, w) {
-                Some(reason) => {
-                    if R::ENABLED {
-                        rec.pruned(&PrunedEvent {
-                            kind: RayKind::Reflected,
-                            depth: depth + 1,
-                            origin,
-                            dir: Some(dir),
-                            spawn,
-                            weight: w,
-                            reason,
-                        });
-                    }
+    /// The hit point `p` (error bound `p_error`) moved off the surface toward `side` (±n) by the
+    /// render's offset method, so a secondary ray does not find `p` again.
+    #[inline(always)]
+    fn offset(&self, p: V3, p_error: V3, side: V3) -> V3 {
+        offset_origin(p, p_error, side, self.opts.offset, self.opts.epsilon)
+    }
+
+    /// The local terms of a hit: emission, ambient, and for each light in front of the surface
+    /// and unblocked (`cast_shadow_ray`, with shadows on) its diffuse and specular terms. A light
+    /// behind the surface (N·L ≤ 0) contributes nothing and needs no shadow ray.
+    #[inline(always)]
+    fn shade_local<R: Recorder>(
+        &self,
+        at: &Shading,
+        depth: u32,
+        rec: &mut R,
+        counts: &mut RayCounts,
+    ) -> Terms {
+        let scene = self.scene;
+        let opts = self.opts;
+        let m = at.m;
+        let mut terms = Terms::default();
+        if opts.terms.emission {
+            terms.emission = m.emission;
+        }
+        if opts.terms.ambient {
+            terms.ambient = m.ambient * scene.ambient;
+        }
+        if !(at.use_diffuse || at.use_specular) {
+            return terms;
+        }
+        let (n, v) = (at.n, -at.d);
+        for (i, light) in scene.lights.iter().enumerate() {
+            let to_light = light.position - at.p;
+            let dist = to_light.length();
+            let l = to_light / dist;
+            let n_dot_l = n.dot(l);
+            if !(n_dot_l > 0.0) {
+                // The light is behind the surface: no diffuse or specular from it, no ray needed.
+                if R::ENABLED && opts.terms.shadows {
+                    rec.shadow(&ShadowEvent {
+                        light: i,
+                        depth,
+                        origin: at.front_origin,
+                        dir: l,
+                        spawn: at.spawn,
+                        light_distance: dist,
+                        blocker: None,
+                        arriving: V3::ZERO,
+                        pruned: Some(PruneReason::LightBehindSurface),
+                    });
                 }
-                None => {
-                    counts.reflected += 1;
-                    let child = Ray { origin, dir };
-                    let c = self.get_color(
-                        &child,
-                        RayKind::Reflected,
-                        depth + 1,
-                        w,
-                        Some(spawn),
-                        rec,
-                        counts,
-                    );
-                    terms.reflected = m.specular * c;
+                continue;
+            }
+            let visible =
+                !opts.terms.shadows || self.cast_shadow_ray(at, i, light, depth, rec, counts);
+            if visible {
+                if at.use_diffuse {
+                    terms.diffuse += m.diffuse * light.color * n_dot_l;
+                }
+                if at.use_specular {
+                    let r = 2.0 * n_dot_l * n - l;
+                    let r_dot_v = max_r(r.dot(v), 0.0);
+                    // max(0, R·V)^shininess is 0 when R·V ≤ 0, except 0^0 = 1: skip only the
+                    // power that cannot contribute.
+                    if r_dot_v > 0.0 || m.shininess == 0.0 {
+                        terms.specular +=
+                            m.specular * light.color * specular_power(r_dot_v, m.shininess);
+                    }
                 }
             }
         }
-        if let Some(refr) = refraction {
-            let w = weight * m.transmission;
-            // The transmitted ray leaves on the far side of the surface.
-            let origin = offset_origin(p, hit.p_error, -n, opts.offset, opts.epsilon);
-            let reason = match refr.dir {
-                None => Some(PruneReason::TotalInternalReflection),
-                Some(_) => self.stop_reason(depth, w),
-            };
-            match (reason, refr.dir) {
-                (None, Some(dir)) => {
-                    counts.transmitted += 1;
-                    let child = Ray { origin, dir };
-                    let c = self.get_color(
-                        &child,
-                        RayKind::Transmitted,
-                        depth + 1,
-                        w,
-                        Some(spawn),
-                        rec,
-                        counts,
-                    );
-                    terms.transmitted = m.transmission * c;
+        terms
+    }
+
+    /// Is light `i` visible from the hit? Casts the shadow ray from the front origin toward the
+    /// light, stopping `SHADOW_STOP_SHORT` of its distance short of it, and records it.
+    #[inline(always)]
+    fn cast_shadow_ray<R: Recorder>(
+        &self,
+        at: &Shading,
+        i: usize,
+        light: &Light,
+        depth: u32,
+        rec: &mut R,
+        counts: &mut RayCounts,
+    ) -> bool {
+        let scene = self.scene;
+        let origin = at.front_origin;
+        let to = light.position - origin;
+        let s_dist = to.length();
+        let s_ray = Ray {
+            origin,
+            dir: to / s_dist,
+        };
+        let t_max = s_dist * (1.0 - SHADOW_STOP_SHORT);
+        counts.shadow += 1;
+        if R::ENABLED {
+            // The inspector wants the nearest blocker to draw; `blocked` is the same predicate as
+            // the render's any-hit test.
+            let blocker = scene.closest_hit_with(&s_ray, t_max, self.conservative);
+            let visible = blocker.is_none();
+            rec.shadow(&ShadowEvent {
+                light: i,
+                depth,
+                origin,
+                dir: s_ray.dir,
+                spawn: at.spawn,
+                light_distance: s_dist,
+                blocker,
+                arriving: if visible { light.color } else { V3::ZERO },
+                pruned: None,
+            });
+            visible
+        } else {
+            !scene.any_hit_with(&s_ray, t_max, self.conservative)
+        }
+    }
+
+    /// The recursive term of one child of a ray at `depth` with weight `weight`: pruned (and
+    /// recorded) under total internal reflection, at `max_depth` or below `min_contribution`;
+    /// otherwise `k · get_color(child, depth + 1, weight · k)`. Zero when pruned.
+    #[inline(always)]
+    fn cast_child<R: Recorder>(
+        &self,
+        child: Child,
+        at: &Shading,
+        depth: u32,
+        weight: V3,
+        rec: &mut R,
+        counts: &mut RayCounts,
+    ) -> V3 {
+        let w = weight * child.k;
+        let reason = match child.dir {
+            None => Some(PruneReason::TotalInternalReflection),
+            Some(_) => self.stop_reason(depth, w),
+        };
+        match (reason, child.dir) {
+            (None, Some(dir)) => {
+                match child.kind {
+                    RayKind::Reflected => counts.reflected += 1,
+                    _ => counts.transmitted += 1,
                 }
-                (reason, dir) => {
-                    if R::ENABLED {
-                        rec.pruned(&PrunedEvent {
-                            kind: RayKind::Transmitted,
-                            depth: depth + 1,
-                            origin,
-                            dir,
-                            spawn,
-                            weight: w,
-                            reason: reason.unwrap_or(PruneReason::TotalInternalReflection),
-                        });
-                    }
+                let ray = Ray {
+                    origin: child.origin,
+                    dir,
+                };
+                let c = self.get_color(&ray, child.kind, depth + 1, w, Some(at.spawn), rec, counts);
+                child.k * c
+            }
+            (reason, dir) => {
+                if R::ENABLED {
+                    rec.pruned(&PrunedEvent {
+                        kind: child.kind,
+                        depth: depth + 1,
+                        origin: child.origin,
+                        dir,
+                        spawn: at.spawn,
+                        weight: w,
+                        reason: reason.unwrap_or(PruneReason::TotalInternalReflection),
+                    });
                 }
+                V3::ZERO
             }
         }
-        let color = terms.sum();
-        rec.end(color, Some(&terms));
-        color
+    }
+
+    /// Why a child of a ray at `depth` with weight `w` is not cast, if it is not: the lecture's
+    /// two stopping conditions.
+    #[inline]
+    fn stop_reason(&self, depth: u32, w: V3) -> Option<PruneReason> {
+        if depth >= self.opts.max_depth {
+            Some(PruneReason::MaxDepth)
+        } else if max_elem(w) < self.opts.min_contribution {
+            Some(PruneReason::MinContribution)
+        } else {
+            None
+        }
     }
 }
