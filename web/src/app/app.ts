@@ -76,12 +76,12 @@ export class App implements InspectHost, TeachHost {
     this.labState = lab.state;
     this.simdPref = simdPreference(o.search);
     this.workerCount = o.view.workers ?? Math.max(1, Math.min(8, navigator.hardwareConcurrency || 2));
-    this.renderPool = new RenderPool(
-      Array.from({ length: this.workerCount }, () => this.makeWorker()),
-      () => performance.now(),
-      { inFlight: 2 },
-    );
-    this.inspector = new RenderPool([this.makeWorker()]);
+    // Factories, not workers: a worker that traps, errors or overruns a deadline is replaced.
+    const make = () => this.makeWorker();
+    this.renderPool = new RenderPool({ size: this.workerCount, make }, () => performance.now(), {
+      inFlight: 2,
+    });
+    this.inspector = new RenderPool({ size: 1, make });
     this.store = new Store<AppState>({
       view: o.view,
       lesson: null,

@@ -306,7 +306,7 @@ export class EpsilonLab {
     }
     if (!this.pool) {
       const n = Math.max(1, Math.min(4, this.host.workerCount));
-      this.pool = new LabPool(Array.from({ length: n }, () => this.host.makeWorker()));
+      this.pool = new LabPool({ size: n, make: () => this.host.makeWorker() });
     }
     const pool = this.pool;
     const { width, height } = info.camera;

@@ -64,7 +64,7 @@ export class SweepRun {
     const camera = sizedCamera(info.scene_camera ?? info.camera, this.grid.maxSide);
     const cameraJson = JSON.stringify(camera);
     const n = Math.max(1, Math.min(4, this.host.workerCount));
-    const pool = new LabPool(Array.from({ length: n }, () => this.host.makeWorker()));
+    const pool = new LabPool({ size: n, make: () => this.host.makeWorker() });
     this.pool = pool;
     const sceneId = this.host.sceneId();
     await pool.ensureScene(sceneId, this.host.sceneJson());

@@ -2,12 +2,21 @@
 // answers every message in order, one reply each (errors through protocol.ts failureFor), after a
 // macrotask like a real worker; with `manual` it answers only when told, so a test can hold tiles in
 // flight. Its "tracer" is a formula: a tile's pixel (x, y) is [x, y, generation, 255] (bytes).
+// `fault` makes it fail as real workers do: hang on a message (a runaway tile: nothing after it is
+// answered either), trap on it (a "fatal" instead of the reply, as worker.ts after a wasm trap), or
+// crash on it (an error event).
 import { type FromWorker, failureFor, type ToWorker, type WorkerLike } from "./protocol";
 
 /** The load error a scene text containing "bad" gets (shaped like the core's JSON error text). */
 export const SCENE_ERROR = '{"errors":[{"path":"objects[0].radius","message":"must be > 0"}],"warnings":[]}';
 /** The tile error options containing "bad" get. */
 export const OPTIONS_ERROR = '{"errors":[{"path":"max_depth","message":"must be at most 64"}],"warnings":[]}';
+
+/** The text a fake's trap reports (as worker.ts's trapText). */
+export const TRAP_TEXT = "the wasm tracer trapped (RuntimeError: unreachable)";
+
+/** How a fake fails on a message: never answers it, traps on it, or raises an error event. */
+export type Fault = "hang" | "trap" | "crash";
 
 export interface FakeWorkerOptions {
   /** Answer only on answer() instead of on its own. */
@@ -18,6 +27,10 @@ export interface FakeWorkerOptions {
   info?: (sceneJson: string, sceneId: number) => string;
   /** The tree a trace answers with (by default `{"x", "y"}`). */
   tree?: (x: number, y: number, options: string) => string;
+  /** How this worker fails on a message, if it does (null: it answers normally). */
+  fault?: (msg: ToWorker) => Fault | null;
+  /** Sent as "fatal" right after construction instead of "ready": a worker whose wasm cannot start. */
+  startError?: string;
 }
 
 export class FakeTracerWorker implements WorkerLike {
@@ -32,6 +45,10 @@ export class FakeTracerWorker implements WorkerLike {
   /** Milliseconds of tracing each tile reported, summed. */
   tileMs = 0;
   terminated = false;
+  /** It hangs on the oldest message: nothing is answered any more. */
+  hung = false;
+  /** It trapped: like worker.ts, every later message fails without touching the "tracer". */
+  broken = false;
   private scene = -1;
   private readonly manual: boolean;
   private readonly opts: FakeWorkerOptions;
@@ -40,7 +57,9 @@ export class FakeTracerWorker implements WorkerLike {
     this.opts = opts;
     this.manual = opts.manual ?? false;
     const build = opts.build;
-    if (build) setTimeout(() => this.emit({ type: "ready", build }), 0);
+    const startError = opts.startError;
+    if (startError !== undefined) setTimeout(() => this.emit({ type: "fatal", error: startError }), 0);
+    else if (build) setTimeout(() => this.emit({ type: "ready", build }), 0);
   }
 
   postMessage(message: ToWorker): void {
@@ -70,10 +89,30 @@ export class FakeTracerWorker implements WorkerLike {
     if (!this.terminated) this.onmessage?.({ data: msg } as MessageEvent<FromWorker>);
   }
 
-  /** Answers the oldest message; false when there is none. */
+  /** Answers the oldest message; false when there is none, or the worker hangs or is gone. */
   answer(): boolean {
-    const msg = this.queue.shift();
-    if (!msg) return false;
+    const first = this.queue[0];
+    // One that could not start answers nothing (it reported that once).
+    if (!first || this.terminated || this.hung || this.opts.startError !== undefined) return false;
+    const fault = this.broken ? null : (this.opts.fault?.(first) ?? null);
+    if (fault === "hang") {
+      this.hung = true;
+      return false;
+    }
+    const msg = this.queue.shift() as ToWorker;
+    if (fault === "trap") {
+      this.broken = true;
+      this.emit({ type: "fatal", error: TRAP_TEXT });
+      return true;
+    }
+    if (fault === "crash") {
+      if (!this.terminated) this.onerror?.({ message: "the worker crashed" } as ErrorEvent);
+      return true;
+    }
+    if (this.broken) {
+      this.emit(failureFor(msg, TRAP_TEXT));
+      return true;
+    }
     let reply: FromWorker;
     try {
       reply = this.reply(msg);

@@ -1,10 +1,10 @@
 // Workers for the labs (epsilon lab highlight, speed-vs-error sweep), apart from the image's pool so
 // neither waits for, nor cancels, the image or the inspector. Built on a WorkerPool: mask tiles on
 // one lane (cancelled by generation, like renders), the sweep's reference in row bands on another,
-// and sweep renders as request/response calls.
-import type { WorkerLike } from "./protocol";
+// and sweep renders as request/response calls. Broken or overrunning workers are replaced
+// (workerPool.ts); the sweep's work items get longer deadlines than the image's tiles.
 import type { Tile } from "./tiles";
-import { type Slot, type TileLane, WorkerPool } from "./workerPool";
+import { type Deadlines, type Slot, type TileLane, WorkerPool, type WorkerSource } from "./workerPool";
 
 export interface MaskListener {
   tile(tile: Tile, rgba: Uint8ClampedArray<ArrayBuffer>, count: number): void;
@@ -18,6 +18,13 @@ export interface SweepResult {
   times: number[];
 }
 
+/**
+ * Deadlines of the sweep's work, ms: a band of the reference (max_depth 32, no cutoff) and one run
+ * of a sweep render (the whole reduced image), both far heavier than an image tile.
+ */
+export const SWEEP_BAND_DEADLINE = 60_000;
+export const SWEEP_RUN_DEADLINE = 30_000;
+
 export class LabPool {
   private readonly workers: WorkerPool;
   /** Mask tiles go only to workers without a sweep render, one at a time. */
@@ -27,10 +34,19 @@ export class LabPool {
   private readonly now: () => number;
   private splitReject: ((e: Error) => void) | null = null;
 
-  constructor(workers: WorkerLike[], now: () => number = () => performance.now()) {
-    this.workers = new WorkerPool(workers, { name: "LabPool", startError: "a lab worker failed to start" });
+  /** `workers`: a factory (size and make), so broken workers can be replaced; a fixed array cannot. */
+  constructor(
+    workers: WorkerSource,
+    now: () => number = () => performance.now(),
+    deadlines: Partial<Deadlines> = {},
+  ) {
+    this.workers = new WorkerPool(workers, {
+      name: "LabPool",
+      startError: "a lab worker failed to start",
+      deadlines,
+    });
     this.mask = this.workers.lane("mask-tile", { accepts: (slot) => slot.requests === 0 });
-    this.split = this.workers.lane("tile");
+    this.split = this.workers.lane("tile", { deadlineMs: SWEEP_BAND_DEADLINE });
     this.now = now;
   }
 
@@ -69,11 +85,13 @@ export class LabPool {
   sweepRender(sceneId: number, options: string, camera: string, runs: number): Promise<SweepResult> {
     if (this.workers.terminated) return Promise.reject(new Error("the lab workers are gone"));
     const slot = this.workers.slots.find((s) => this.isFree(s))?.index ?? 0;
-    return this.workers.request(slot, "sweep-render", { sceneId, options, camera, runs }, (r) => ({
-      rgba: new Uint8Array(r.rgba),
-      counts: r.counts,
-      times: r.times,
-    }));
+    return this.workers.request(
+      slot,
+      "sweep-render",
+      { sceneId, options, camera, runs },
+      (r) => ({ rgba: new Uint8Array(r.rgba), counts: r.counts, times: r.times }),
+      SWEEP_RUN_DEADLINE * Math.max(1, runs),
+    );
   }
 
   /**

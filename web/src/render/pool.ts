@@ -1,9 +1,9 @@
 // The image's pool of tracer workers (also the click and inspection tracer, as a pool of one):
 // renders tiles on a WorkerPool lane and answers request/response calls (trace a pixel, scene
-// info). The main thread only posts messages and paints returned tiles.
-import type { WorkerLike } from "./protocol";
+// info). The main thread only posts messages and paints returned tiles. A worker that overruns a
+// deadline or breaks is replaced by a fresh one from the factory (workerPool.ts).
 import type { Tile } from "./tiles";
-import { type TileLane, WorkerPool } from "./workerPool";
+import { type Deadlines, type TileLane, WorkerPool, type WorkerSource } from "./workerPool";
 
 export interface RenderJob {
   sceneId: number;
@@ -42,13 +42,19 @@ export class RenderPool {
    * next tile when it finishes one, so it never idles while its result travels to the page and the
    * page answers (which matters when the page's thread is slow to run, e.g. on a busy 2-core
    * machine); a cancelled render then wastes up to that many tiles per worker.
+   * `workers`: a factory (size and make), so broken workers can be replaced; a fixed array cannot.
+   * `deadlines`: overrides of the pool's DEFAULT_DEADLINES, ms.
    */
   constructor(
-    workers: WorkerLike[],
+    workers: WorkerSource,
     now: () => number = () => performance.now(),
-    opts: { inFlight?: number } = {},
+    opts: { inFlight?: number; deadlines?: Partial<Deadlines> } = {},
   ) {
-    this.workers = new WorkerPool(workers, { name: "RenderPool", startError: "worker failed to start" });
+    this.workers = new WorkerPool(workers, {
+      name: "RenderPool",
+      startError: "worker failed to start",
+      deadlines: opts.deadlines,
+    });
     this.lane = this.workers.lane("tile", { depth: opts.inFlight ?? 1 });
     this.now = now;
   }
@@ -64,6 +70,11 @@ export class RenderPool {
   /** The wasm build the workers reported: "simd", "plain", "mixed" or "unknown". */
   get build(): string {
     return this.workers.build;
+  }
+
+  /** Workers replaced so far (they overran a deadline, trapped or were stuck on a cancelled tile). */
+  get restarts(): number {
+    return this.workers.restarts;
   }
 
   /** Loads a scene into every worker. Resolves with scene_info JSON, rejects with the core's error text. */
@@ -98,9 +109,14 @@ export class RenderPool {
     });
   }
 
-  /** Cancels the render in flight; nothing more is painted from it. */
+  /**
+   * Cancels the render in flight (nothing more is painted from it) and abandons the traces and info
+   * requests in flight (they reject with "cancelled"). What is still running after the grace period
+   * has its worker replaced, so the next scene or frame does not wait for it.
+   */
   cancel(): void {
     this.lane.cancel();
+    this.workers.abandonRequests("cancelled");
   }
 
   /** The ray tree JSON of pixel (x, y), traced by worker 0. */

@@ -1,6 +1,7 @@
 // Messages between the page and the tracer workers (worker.ts). A worker handles messages strictly in
-// order and answers each with exactly one reply: its result, or the error variant `failureFor` builds
-// (or, when the worker itself is broken, a `fatal`).
+// order and answers each with exactly one reply: its result, or the error variant `failureFor` builds,
+// or, when the worker itself is broken (its wasm could not start, or trapped on this message), a
+// `fatal`, after which the pool terminates and replaces it.
 import type { Tile } from "./tiles";
 
 export type ToWorker =
@@ -63,6 +64,7 @@ export type FromWorker =
       counts: [number, number, number, number];
       times: number[];
     }
+  /** This worker cannot go on: sent before "ready" (no wasm) or instead of the reply to a message that trapped. */
   | { type: "fatal"; error: string };
 
 /** The part of a Worker the pool uses (so tests can substitute fakes). */
@@ -87,4 +89,23 @@ export function failureFor(msg: ToWorker, error: string): FromWorker {
     case "sweep-render":
       return { type: "request-error", requestId: msg.requestId, error };
   }
+}
+
+/**
+ * Whether a throw from a wasm call is a trap rather than an error the core reports. The core throws
+ * only strings (its CoreError JSON); a trap is a WebAssembly.RuntimeError (`unreachable` after a
+ * panic or a failed allocation, out-of-bounds access), a RangeError (stack overflow, memory that
+ * cannot grow) or the bindings' refusal to use a Tracer a trap left borrowed.
+ */
+export function isTrap(e: unknown): boolean {
+  if (typeof e === "string") return false;
+  if (typeof WebAssembly === "object" && e instanceof WebAssembly.RuntimeError) return true;
+  if (e instanceof RangeError) return true;
+  return e instanceof Error && /recursive use of an object|null pointer passed to rust/i.test(e.message);
+}
+
+/** The text a broken worker reports for trap `e`. */
+export function trapText(e: unknown): string {
+  const name = e instanceof Error ? e.name : "";
+  return `the wasm tracer trapped (${name && name !== "Error" ? `${name}: ` : ""}${e instanceof Error ? e.message : String(e)})`;
 }

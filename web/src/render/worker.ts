@@ -1,5 +1,8 @@
 /// <reference lib="webworker" />
-// A tracer worker: owns one wasm Tracer, renders tiles and traces pixels on request.
+// A tracer worker: owns one wasm Tracer, renders tiles and traces pixels on request. A wasm trap
+// (a panic, running out of memory, …) leaves the Tracer borrowed forever and the module's memory in
+// an unknown state, so after one the worker never touches wasm again: it reports itself broken
+// ("fatal") and the pool replaces it with a fresh worker.
 
 import type { WasmModule } from "../core/types";
 import * as plainApi from "../wasm-pkg/raytree_wasm.js";
@@ -9,7 +12,7 @@ import * as simdApi from "../wasm-pkg-simd/raytree_wasm.js";
 import initSimd, { Tracer as SimdTracer } from "../wasm-pkg-simd/raytree_wasm.js";
 import simdUrl from "../wasm-pkg-simd/raytree_wasm_bg.wasm?url";
 import { countMask, maskToRgba } from "./mask";
-import { type FromWorker, failureFor, type ToWorker } from "./protocol";
+import { type FromWorker, failureFor, isTrap, type ToWorker, trapText } from "./protocol";
 import { chooseBuild, type WasmBuild } from "./simd";
 
 declare const self: DedicatedWorkerGlobalScope;
@@ -25,6 +28,8 @@ type Tracer = PlainTracer;
 const Tracer: typeof PlainTracer = build === "simd" ? (SimdTracer as typeof PlainTracer) : PlainTracer;
 
 let tracer: Tracer | null = null;
+/** Why this worker's wasm can no longer be used (a trap); null while it is sound. */
+let broken: string | null = null;
 let sceneId = -1;
 let options = "";
 let camera: string | null = null;
@@ -75,6 +80,7 @@ function answer(msg: ToWorker): void {
   switch (msg.type) {
     case "load": {
       const t = new Tracer(msg.sceneJson);
+      // Only a sound tracer is ever freed (broken workers do not get here).
       tracer?.free();
       tracer = t;
       sceneId = msg.sceneId;
@@ -142,10 +148,22 @@ function answer(msg: ToWorker): void {
 
 async function handle(msg: ToWorker): Promise<void> {
   await ready;
+  if (broken !== null) {
+    // The pool is replacing this worker; should anything still arrive, it fails without wasm.
+    send(failureFor(msg, broken));
+    return;
+  }
   try {
     answer(msg);
   } catch (e) {
-    send(failureFor(msg, errorText(e)));
+    if (!isTrap(e)) {
+      send(failureFor(msg, errorText(e)));
+      return;
+    }
+    // Discarded, never freed or called again: every call on it would throw, and so would free().
+    tracer = null;
+    broken = trapText(e);
+    send({ type: "fatal", error: broken });
   }
 }
 

@@ -2,10 +2,19 @@
 // inspection tracer (a RenderPool of one worker) and the labs' LabPool. One slot per worker; a scene
 // loaded into every worker by its scene id; tile lanes, each a TileScheduler whose generation cancels
 // a run (tiles of an older generation are dropped when they come back); request/response calls by
-// request id; and one place where a broken worker's error reaches everything waiting on the pool.
+// request id; and one place where a broken worker is stopped and replaced.
 //
-// Workers answer messages in order, one reply each (protocol.ts), so a reply is matched to what was
-// posted by its ids alone. Error texts from workers are the core's, passed on untouched.
+// Workers answer messages in order, one reply each (protocol.ts), so each slot keeps the messages it
+// posted in order and the oldest one is the one its worker is running. That message has a deadline:
+// a worker that overruns it, traps in wasm ("fatal") or raises an error event is terminated and a
+// fresh worker from the pool's factory takes the slot. The fresh worker loads the old one's scene
+// first, gets back the loads and requests that were queued behind, and the lanes hand its tiles out
+// again. Only the message that was running is blamed: a load or request fails with the reason, a
+// tile is retried once and fails its run when it stops a second worker. A cancelled tile or an
+// abandoned request that is still running after a grace period gets its worker replaced too, since
+// wasm cannot be interrupted and everything posted later would wait behind it.
+//
+// Error texts from workers are the core's, passed on untouched.
 import type { FromWorker, ToWorker, WorkerLike } from "./protocol";
 import { type Tile, TileScheduler } from "./tiles";
 
@@ -25,6 +34,53 @@ export type RequestReply<T extends RequestType = RequestType> = Extract<FromWork
 /** The fields of a request message besides its type and the request id the pool adds. */
 export type RequestFields<T extends RequestType> = Omit<Extract<ToWorker, { type: T }>, "type" | "requestId">;
 
+/**
+ * Milliseconds a worker may spend on one message, counted from when it starts on it (when the
+ * message before it was answered), before it is terminated and replaced.
+ */
+export interface Deadlines {
+  /** A scene load; for a fresh worker this includes starting the wasm module. */
+  load: number;
+  /** One tile (a lane may set its own, LaneOptions.deadlineMs). */
+  tile: number;
+  /** One request (request() may set its own). */
+  request: number;
+  /**
+   * How long a cancelled tile or an abandoned request may go on running (from the cancel, or from
+   * when it starts if later) before its worker is replaced.
+   */
+  grace: number;
+}
+
+/** The defaults (docs/reliability.md): far above what any lesson needs, short enough to recover. */
+export const DEFAULT_DEADLINES: Readonly<Deadlines> = {
+  load: 30_000,
+  tile: 20_000,
+  request: 20_000,
+  grace: 1_000,
+};
+
+/** A tile that stops this many workers (traps or overruns) fails its run instead of being retried. */
+export const TILE_KILL_LIMIT = 2;
+
+/**
+ * A slot whose workers die this many times in a row without answering anything gives up, and the
+ * pool with it: a worker that cannot start (no wasm, a blocked script) would fail forever.
+ */
+export const SLOT_DEATH_LIMIT = 3;
+
+/** Makes the pool's workers: `size` of them at the start, and a fresh one for each replacement. */
+export interface WorkerFactory {
+  size: number;
+  make(): WorkerLike;
+}
+
+/**
+ * The pool's workers: a factory, or a fixed array. A pool of a fixed array cannot replace a worker,
+ * so the first broken worker fails everything waiting and stops the pool.
+ */
+export type WorkerSource = WorkerFactory | WorkerLike[];
+
 /** What the pool knows about one worker (read-only to the pool's users). */
 export interface Slot {
   readonly index: number;
@@ -34,20 +90,58 @@ export interface Slot {
   readonly loadedScene: number;
   /** The wasm build the worker reported when it started; undefined until then. */
   readonly build?: "simd" | "plain";
+  /** How many times this slot's worker has been replaced. */
+  readonly restarts: number;
+}
+
+interface LoadJob {
+  kind: "load";
+  sceneId: number;
+  /** The caller's load, or null for the load that restores a fresh worker's scene. */
+  load: Load | null;
+}
+interface TileEntry {
+  kind: "tile";
+  lane: TileLane<TileKind>;
+  generation: number;
+  tile: Tile;
+}
+interface RequestJob {
+  kind: "request";
+  requestId: number;
+  pending: Pending;
+}
+type Job = LoadJob | TileEntry | RequestJob;
+
+/** A message posted to a worker and not answered yet. */
+interface Posted {
+  job: Job;
+  msg: ToWorker;
+  /** Its deadline, ms from when the worker starts on it. */
+  budget: number;
+  /** When the worker started on it (clock ms); set when it becomes the oldest of its slot. */
+  startedAt: number;
+  /** When it was cancelled or abandoned (clock ms); null while it is still wanted. */
+  staleAt: number | null;
 }
 
 interface SlotRecord extends Slot {
-  readonly worker: WorkerLike;
+  worker: WorkerLike;
   /**
-   * Tile messages posted to this worker and not answered yet, oldest first. A cancelled run's tiles
-   * stay here until they come back: the worker renders them anyway, so they still occupy it.
+   * Messages posted to this worker and not answered yet, oldest first: the first is the one it is
+   * running. A cancelled run's tiles stay here until they come back: the worker renders them anyway.
    */
-  readonly inFlight: { lane: TileLane<TileKind>; generation: number; tile: Tile }[];
-  /** Loads posted to this worker and not answered yet, oldest first (the order it answers them). */
-  readonly loads: Load[];
+  readonly queue: Posted[];
   requests: number;
   loadedScene: number;
   build?: "simd" | "plain";
+  restarts: number;
+  /** The worker has said something (ready, or a reply): it started. */
+  alive: boolean;
+  /** Workers of this slot that died in a row without answering anything in between. */
+  deaths: number;
+  /** The deadline timer of the oldest message. */
+  timer: ReturnType<typeof setTimeout> | undefined;
 }
 
 interface Load {
@@ -65,6 +159,8 @@ interface Load {
 interface Pending {
   slot: SlotRecord;
   type: RequestType;
+  /** Rejected by abandonRequests(): no longer waited for. */
+  abandoned: boolean;
   resolve(reply: FromWorker): void;
   reject(e: Error): void;
 }
@@ -72,7 +168,10 @@ interface Pending {
 /** What a lane needs of its pool. */
 interface LaneHost {
   readonly slots: readonly SlotRecord[];
-  post(slot: SlotRecord, msg: ToWorker): void;
+  readonly tileDeadline: number;
+  post(slot: SlotRecord, msg: ToWorker, job: Job, budget: number): void;
+  /** Some posted messages are no longer wanted: their workers get the grace period. */
+  staled(): void;
 }
 
 /** One run of a lane: its tiles, and the fields every one of its tile messages carries. */
@@ -91,7 +190,7 @@ export interface TileRunHandlers<K extends TileKind> {
   progress?(done: number, total: number): void;
   /** Every tile is back. The run is over before this is called, so done() may start the next one. */
   done(): void;
-  /** A tile failed or a worker broke; the run is cancelled before this is called. */
+  /** A tile failed or stopped two workers; the run is cancelled before this is called. */
   error(message: string): void;
 }
 
@@ -104,7 +203,12 @@ export interface LaneOptions {
   depth?: number;
   /** Whether a worker may take this lane's next tile now, besides having room; default always. */
   accepts?(slot: Slot): boolean;
+  /** The deadline of one of this lane's tiles, ms; default the pool's `tile` deadline. */
+  deadlineMs?: number;
 }
+
+const seconds = (ms: number) => `${Math.round(ms / 100) / 10} s`;
+const tileText = (t: Tile) => `the tile at ${t.x},${t.y} (${t.w}×${t.h} pixels)`;
 
 /**
  * A queue of tile messages of one kind, handed out over the pool's workers: one run at a time, a new
@@ -116,6 +220,9 @@ export class TileLane<K extends TileKind> {
   private run: { job: TileJob; handlers: TileRunHandlers<K> } | null = null;
   private readonly depth: number;
   private readonly accepts: (slot: Slot) => boolean;
+  private readonly deadlineMs: number;
+  /** Workers each tile of the current run has stopped, by tile index. */
+  private readonly kills = new Map<number, number>();
 
   constructor(
     private readonly host: LaneHost,
@@ -124,6 +231,7 @@ export class TileLane<K extends TileKind> {
   ) {
     this.depth = Math.max(1, Math.floor(opts.depth ?? 1));
     this.accepts = opts.accepts ?? (() => true);
+    this.deadlineMs = opts.deadlineMs ?? host.tileDeadline;
   }
 
   /** The current run's generation (the last one started or cancelled). */
@@ -139,8 +247,10 @@ export class TileLane<K extends TileKind> {
   /** Starts a run, cancelling the one in flight; returns its generation. */
   start(job: TileJob, handlers: TileRunHandlers<K>): number {
     const generation = this.scheduler.start(job.tiles);
+    this.kills.clear();
     const run = { job, handlers };
     this.run = run;
+    this.host.staled();
     handlers.progress?.(0, job.tiles.length);
     if (this.run !== run) return generation;
     if (job.tiles.length === 0) {
@@ -152,16 +262,24 @@ export class TileLane<K extends TileKind> {
     return generation;
   }
 
-  /** Cancels the run in flight: no more of its tiles are posted, and none of its callbacks run. */
+  /**
+   * Cancels the run in flight: no more of its tiles are posted, and none of its callbacks run. Its
+   * tiles still running get the pool's grace period, then their workers are replaced.
+   */
   cancel(): void {
     this.scheduler.cancel();
+    this.kills.clear();
     this.run = null;
+    this.host.staled();
   }
 
   /** Tiles of this lane (of any generation) that worker `slot` holds. */
   held(slot: Slot): number {
     const record = this.host.slots[slot.index];
-    return record ? record.inFlight.filter((e) => e.lane === this).length : 0;
+    if (!record) return 0;
+    let n = 0;
+    for (const p of record.queue) if (p.job.kind === "tile" && p.job.lane === this) n++;
+    return n;
   }
 
   /**
@@ -177,21 +295,21 @@ export class TileLane<K extends TileKind> {
         if (this.held(slot) >= level || !this.accepts(slot)) continue;
         const a = this.scheduler.next();
         if (!a) return;
-        slot.inFlight.push({ lane: this as TileLane<TileKind>, ...a });
         // "tile" and "mask-tile" messages have the same fields.
         const msg = { type: this.kind, generation: a.generation, sceneId, options, camera, tile: a.tile };
-        this.host.post(slot, msg as ToWorker);
+        const job: TileEntry = { kind: "tile", lane: this as TileLane<TileKind>, ...a };
+        this.host.post(slot, msg as ToWorker, job, this.deadlineMs);
       }
     }
   }
 
-  /** A worker's answer to one of this lane's tile messages (the pool routes it here by kind). */
-  receive(slot: SlotRecord, msg: TileReply<K> | TileFailure): void {
-    const at = slot.inFlight.findIndex(
-      (e) => e.lane === this && e.generation === msg.generation && e.tile.index === msg.tile.index,
-    );
-    if (at < 0) return;
-    slot.inFlight.splice(at, 1);
+  /** Whether a posted tile belongs to a cancelled or replaced run. */
+  isStale(job: TileEntry): boolean {
+    return job.generation !== this.scheduler.generation;
+  }
+
+  /** Worker `slot`'s answer to one of this lane's tile messages (the pool routes it here by kind). */
+  receive(slot: number, job: TileEntry, msg: TileReply<K> | TileFailure): void {
     const run = this.run;
     if (!run) return;
     if (msg.type === "tile-error" || msg.type === "mask-error") {
@@ -201,14 +319,37 @@ export class TileLane<K extends TileKind> {
       run.handlers.error(msg.error);
       return;
     }
-    if (!this.scheduler.complete(msg.generation, msg.tile.index)) return;
-    run.handlers.tile(msg as TileReply<K>, slot.index);
+    if (!this.scheduler.complete(job.generation, job.tile.index)) return;
+    run.handlers.tile(msg as TileReply<K>, slot);
     if (this.run !== run) return;
     const p = this.scheduler.progress;
     run.handlers.progress?.(p.done, p.total);
     if (this.run !== run || !this.scheduler.finished) return;
     this.run = null;
     run.handlers.done();
+  }
+
+  /** The worker holding this tile was replaced, not because of it: the tile is handed out again. */
+  requeue(job: TileEntry): void {
+    if (this.run) this.scheduler.requeue(job.generation, job.tile);
+  }
+
+  /**
+   * The worker running this tile died of it (`reason`: it overran, trapped or crashed): handed out
+   * again, unless it has now stopped TILE_KILL_LIMIT workers, which fails the run.
+   */
+  killed(job: TileEntry, reason: string): void {
+    if (!this.run || this.isStale(job)) return;
+    const kills = (this.kills.get(job.tile.index) ?? 0) + 1;
+    this.kills.set(job.tile.index, kills);
+    if (kills < TILE_KILL_LIMIT) {
+      this.scheduler.requeue(job.generation, job.tile);
+      return;
+    }
+    this.fail(
+      `${tileText(job.tile)} stopped ${kills} tracer workers in a row (last: ${reason}), so the render was ` +
+        "stopped. The scene may be too costly at these settings: try a lower max_depth or a higher min_contribution.",
+    );
   }
 
   /** A worker broke (called by the pool): the run in flight, if any, ends with `message`. */
@@ -225,31 +366,49 @@ export interface WorkerPoolOptions {
   name: string;
   /** The error reported when a worker fails to start and its error event has no message. */
   startError: string;
+  /** Overrides of DEFAULT_DEADLINES, ms. */
+  deadlines?: Partial<Deadlines>;
+  /** The clock the deadlines are measured with, ms (tests pass a fake one). */
+  clock?: () => number;
 }
 
 export class WorkerPool {
   private readonly records: SlotRecord[];
+  private readonly make: (() => WorkerLike) | null;
   private readonly lanes = new Map<TileKind, TileLane<TileKind>>();
   private readonly pending = new Map<number, Pending>();
+  private readonly deadlines: Deadlines;
+  private readonly clock: () => number;
+  private readonly startError: string;
+  /**
+   * The text of every scene a worker holds or is loading (by scene id), so a fresh worker can load
+   * what the worker it replaces had.
+   */
+  private readonly sceneTexts = new Map<number, string>();
   private nextRequest = 1;
   private latestLoad: Load | null = null;
-  /** Set by terminate(): nothing is posted any more, and new calls reject with this text. */
+  /** Set by terminate() or when the pool gives up: nothing is posted any more, new calls reject. */
   private deadReason: string | null = null;
 
-  constructor(workers: WorkerLike[], opts: WorkerPoolOptions) {
+  constructor(source: WorkerSource, opts: WorkerPoolOptions) {
+    const workers = Array.isArray(source) ? source : Array.from({ length: source.size }, () => source.make());
     if (workers.length === 0) throw new Error(`${opts.name} needs at least one worker`);
+    this.make = Array.isArray(source) ? null : () => source.make();
+    this.deadlines = { ...DEFAULT_DEADLINES, ...opts.deadlines };
+    this.clock = opts.clock ?? (() => performance.now());
+    this.startError = opts.startError;
     this.records = workers.map((worker, index) => ({
       index,
       worker,
-      inFlight: [],
-      loads: [],
+      queue: [],
       requests: 0,
       loadedScene: -1,
+      restarts: 0,
+      alive: false,
+      deaths: 0,
+      timer: undefined,
     }));
-    for (const slot of this.records) {
-      slot.worker.onmessage = (ev) => this.onMessage(slot, ev.data);
-      slot.worker.onerror = (ev) => this.fail(ev.message || opts.startError);
-    }
+    for (const slot of this.records) this.attach(slot);
   }
 
   get size(): number {
@@ -264,6 +423,11 @@ export class WorkerPool {
     return this.deadReason !== null;
   }
 
+  /** Workers replaced so far, over all slots. */
+  get restarts(): number {
+    return this.records.reduce((n, s) => n + s.restarts, 0);
+  }
+
   /** The wasm build the workers reported: "simd", "plain", "mixed" or "unknown". */
   get build(): string {
     const builds = new Set(this.records.map((s) => s.build ?? "unknown"));
@@ -276,7 +440,12 @@ export class WorkerPool {
    */
   lane<K extends TileKind>(kind: K, opts: LaneOptions = {}): TileLane<K> {
     if (this.lanes.has(kind)) throw new Error(`this pool has a ${kind} lane already`);
-    const host: LaneHost = { slots: this.records, post: (slot, msg) => this.post(slot, msg) };
+    const host: LaneHost = {
+      slots: this.records,
+      tileDeadline: this.deadlines.tile,
+      post: (slot, msg, job, budget) => this.post(slot, msg, job, budget),
+      staled: () => this.staled(),
+    };
     const lane = new TileLane(host, kind, opts);
     this.lanes.set(kind, lane as TileLane<TileKind>);
     return lane;
@@ -284,8 +453,9 @@ export class WorkerPool {
 
   /**
    * Loads a scene into every worker. Resolves with its scene_info JSON when every worker has it;
-   * rejects with the first worker's error text. Precondition: a scene id names one scene text, so a
-   * call for the scene that is already the latest load in flight shares that load.
+   * rejects with the first worker's error text, or when a worker overran the load deadline or died
+   * loading it. Precondition: a scene id names one scene text, so a call for the scene that is
+   * already the latest load in flight shares that load.
    */
   load(sceneId: number, sceneJson: string): Promise<string> {
     if (this.deadReason !== null) return Promise.reject(new Error(this.deadReason));
@@ -307,27 +477,36 @@ export class WorkerPool {
       reject,
     };
     this.latestLoad = load;
+    this.sceneTexts.set(sceneId, sceneJson);
     for (const slot of this.records) {
-      slot.loads.push(load);
-      this.post(slot, { type: "load", sceneId, sceneJson });
+      this.post(
+        slot,
+        { type: "load", sceneId, sceneJson },
+        { kind: "load", sceneId, load },
+        this.deadlines.load,
+      );
     }
     return promise;
   }
 
   /** True when every worker has scene `sceneId` loaded and no other load is on its way to it. */
   hasScene(sceneId: number): boolean {
-    return this.records.every((s) => s.loads.length === 0 && s.loadedScene === sceneId);
+    return this.records.every(
+      (s) => s.loadedScene === sceneId && !s.queue.some((p) => p.job.kind === "load"),
+    );
   }
 
   /**
    * Posts a `type` request to worker `slot`; resolves with `read` of its reply, or rejects with the
-   * worker's error text.
+   * worker's error text, or when the worker overran `deadlineMs` (default the pool's request
+   * deadline) or died on it.
    */
   request<T extends RequestType, V>(
     slot: number,
     type: T,
     fields: RequestFields<T>,
     read: (reply: RequestReply<T>) => V,
+    deadlineMs = this.deadlines.request,
   ): Promise<V> {
     if (this.deadReason !== null) return Promise.reject(new Error(this.deadReason));
     const record = this.records[slot];
@@ -335,26 +514,27 @@ export class WorkerPool {
     const requestId = this.nextRequest++;
     return new Promise<V>((resolve, reject) => {
       record.requests += 1;
-      this.pending.set(requestId, {
+      const pending: Pending = {
         slot: record,
         type,
+        abandoned: false,
         resolve: (reply) => resolve(read(reply as RequestReply<T>)),
         reject,
-      });
-      this.post(record, { ...fields, type, requestId } as unknown as ToWorker);
+      };
+      this.pending.set(requestId, pending);
+      const msg = { ...fields, type, requestId } as unknown as ToWorker;
+      this.post(record, msg, { kind: "request", requestId, pending }, deadlineMs);
     });
   }
 
   /**
-   * A worker broke (or failed to start): every lane's run, load and request waiting on the pool
-   * ends with `message`.
+   * Stops waiting for every request in flight: each rejects with `reason` now. One still running
+   * after the grace period gets its worker replaced (so what is posted next does not wait for it).
    */
-  fail(message: string): void {
-    for (const lane of this.lanes.values()) lane.fail(message);
-    for (const slot of this.records) {
-      for (const load of slot.loads.splice(0)) this.settleLoad(load, new Error(message));
-    }
-    this.rejectPending(message);
+  abandonRequests(reason: string): void {
+    if (this.pending.size === 0) return;
+    this.rejectPending(reason);
+    this.staled();
   }
 
   /**
@@ -362,9 +542,10 @@ export class WorkerPool {
    * loads in flight stay unsettled (whoever terminates a pool has stopped waiting on it).
    */
   terminate(reason: string): void {
-    for (const lane of this.lanes.values()) lane.cancel();
+    if (this.deadReason !== null) return;
     this.deadReason = reason;
-    for (const slot of this.records) slot.worker.terminate();
+    for (const lane of this.lanes.values()) lane.cancel();
+    for (const slot of this.records) this.retire(slot);
     this.rejectPending(reason);
   }
 
@@ -372,12 +553,189 @@ export class WorkerPool {
     for (const [id, p] of this.pending) {
       this.pending.delete(id);
       p.slot.requests -= 1;
+      p.abandoned = true;
       p.reject(new Error(message));
     }
   }
 
-  private post(slot: SlotRecord, msg: ToWorker): void {
-    if (this.deadReason === null) slot.worker.postMessage(msg);
+  private attach(slot: SlotRecord): void {
+    const worker = slot.worker;
+    // Events of a worker that was replaced are ignored (a real one sends none after terminate()).
+    worker.onmessage = (ev) => {
+      if (slot.worker === worker) this.onMessage(slot, ev.data);
+    };
+    worker.onerror = (ev) => {
+      if (slot.worker === worker) this.broken(slot, ev.message || this.startError);
+    };
+  }
+
+  /** Stops a slot's worker for good: no timer, no events, nothing queued. */
+  private retire(slot: SlotRecord): void {
+    clearTimeout(slot.timer);
+    slot.timer = undefined;
+    slot.worker.onmessage = null;
+    slot.worker.onerror = null;
+    slot.worker.terminate();
+    slot.queue.length = 0;
+  }
+
+  private post(slot: SlotRecord, msg: ToWorker, job: Job, budget: number): void {
+    if (this.deadReason !== null) return;
+    slot.queue.push({ job, msg, budget, startedAt: 0, staleAt: null });
+    if (slot.queue.length === 1) this.begin(slot);
+    slot.worker.postMessage(msg);
+  }
+
+  /** The oldest message of `slot` is the one its worker works on from now: its deadline runs. */
+  private begin(slot: SlotRecord): void {
+    const head = slot.queue[0];
+    if (head) head.startedAt = this.clock();
+    this.arm(slot);
+  }
+
+  private isStale(p: Posted): boolean {
+    const job = p.job;
+    if (job.kind === "tile") return job.lane.isStale(job);
+    if (job.kind === "request") return job.pending.abandoned;
+    return false;
+  }
+
+  /** When the worker running `p` is replaced, clock ms. */
+  private deadlineOf(p: Posted): number {
+    const at = p.startedAt + p.budget;
+    if (p.staleAt === null) return at;
+    return Math.min(at, Math.max(p.startedAt, p.staleAt) + this.deadlines.grace);
+  }
+
+  private arm(slot: SlotRecord): void {
+    clearTimeout(slot.timer);
+    slot.timer = undefined;
+    const head = slot.queue[0];
+    if (!head || this.deadReason !== null) return;
+    const wait = Math.max(0, this.deadlineOf(head) - this.clock());
+    slot.timer = setTimeout(() => this.expired(slot, head), wait);
+  }
+
+  /** Marks what was just cancelled or abandoned, and moves its workers' deadlines in to the grace. */
+  private staled(): void {
+    if (this.deadReason !== null) return;
+    const now = this.clock();
+    for (const slot of this.records) {
+      let changed = false;
+      for (const p of slot.queue) {
+        if (p.staleAt === null && this.isStale(p)) {
+          p.staleAt = now;
+          changed = true;
+        }
+      }
+      if (changed) this.arm(slot);
+    }
+  }
+
+  private expired(slot: SlotRecord, head: Posted): void {
+    slot.timer = undefined;
+    if (slot.queue[0] !== head || this.deadReason !== null) return;
+    if (head.staleAt !== null) {
+      // A cancelled tile or abandoned request past its grace: nobody is at fault, nobody is told.
+      // Without a factory there is no fresh worker to take over, so it is left to finish.
+      if (this.make) this.replace(slot, null, "", false);
+      return;
+    }
+    this.replace(slot, head, `it ran longer than ${seconds(head.budget)}`, true);
+  }
+
+  /** A worker trapped, or raised an error event: the message it was running is at fault. */
+  private broken(slot: SlotRecord, reason: string): void {
+    if (this.deadReason !== null) return;
+    // One that never started is not blamed on its first message (that is re-posted to the next).
+    this.replace(slot, slot.alive ? (slot.queue[0] ?? null) : null, reason, true);
+  }
+
+  /**
+   * Terminates the worker of `slot` and starts a fresh one from the factory. `culprit`: the message
+   * the old worker died of (`reason` says how), or null when it was only abandoned or never started.
+   */
+  private replace(slot: SlotRecord, culprit: Posted | null, reason: string, death: boolean): void {
+    const deaths = death ? slot.deaths + 1 : slot.deaths;
+    if (!this.make) {
+      this.giveUp(reason || this.startError);
+      return;
+    }
+    if (deaths >= SLOT_DEATH_LIMIT) {
+      this.giveUp(`a tracer worker failed ${deaths} times in a row (${reason || this.startError})`);
+      return;
+    }
+    let fresh: WorkerLike;
+    try {
+      fresh = this.make();
+    } catch (e) {
+      this.giveUp(`could not start a tracer worker: ${(e as Error).message ?? String(e)}`);
+      return;
+    }
+    const queue = slot.queue.splice(0);
+    const hadScene = slot.loadedScene;
+    this.retire(slot);
+    slot.deaths = deaths;
+    slot.restarts += 1;
+    slot.alive = false;
+    slot.loadedScene = -1;
+    slot.build = undefined;
+    slot.worker = fresh;
+    this.attach(slot);
+
+    // The fresh worker gets, in their order, the loads and requests queued behind, after the old
+    // worker's scene when something before the first load needs it (or nothing loads another).
+    const again = queue.filter(
+      (p) =>
+        (p.job.kind === "load" && !(p === culprit && p.job.load)) ||
+        (p.job.kind === "request" && p !== culprit && !p.job.pending.abandoned),
+    );
+    const text = this.sceneTexts.get(hadScene);
+    if (again[0]?.job.kind !== "load" && hadScene >= 0 && text !== undefined) {
+      const msg: ToWorker = { type: "load", sceneId: hadScene, sceneJson: text };
+      this.post(slot, msg, { kind: "load", sceneId: hadScene, load: null }, this.deadlines.load);
+    }
+    for (const p of again) this.post(slot, p.msg, p.job, p.budget);
+    for (const p of queue) {
+      if (p.job.kind === "tile" && p !== culprit) p.job.lane.requeue(p.job);
+    }
+
+    const job = culprit?.job;
+    if (job?.kind === "load" && job.load) {
+      this.settleLoad(
+        job.load,
+        new Error(`The scene could not be loaded: ${reason}, so its worker was replaced.`),
+      );
+    } else if (job?.kind === "tile") {
+      job.lane.killed(job, reason);
+    } else if (job?.kind === "request" && !job.pending.abandoned) {
+      this.pending.delete(job.requestId);
+      job.pending.slot.requests -= 1;
+      job.pending.abandoned = true;
+      job.pending.reject(new Error(`${reason}, so its worker was replaced`));
+    }
+    this.pruneTexts();
+    this.dispatch();
+  }
+
+  /** No fresh worker helps: everything waiting fails with `reason` and the pool stops. */
+  private giveUp(reason: string): void {
+    for (const lane of this.lanes.values()) lane.fail(reason);
+    for (const slot of this.records) {
+      for (const p of slot.queue)
+        if (p.job.kind === "load" && p.job.load) this.settleLoad(p.job.load, new Error(reason));
+    }
+    this.terminate(reason);
+  }
+
+  /** Forgets scene texts no worker holds or is loading. */
+  private pruneTexts(): void {
+    const used = new Set<number>();
+    for (const slot of this.records) {
+      used.add(slot.loadedScene);
+      for (const p of slot.queue) if (p.job.kind === "load") used.add(p.job.sceneId);
+    }
+    for (const id of this.sceneTexts.keys()) if (!used.has(id)) this.sceneTexts.delete(id);
   }
 
   private dispatch(): void {
@@ -398,49 +756,76 @@ export class WorkerPool {
     load.resolve(load.info);
   }
 
+  /** Takes the posted message `match` finds off the slot's queue; its successor starts now. */
+  private take(slot: SlotRecord, match: (job: Job) => boolean): Posted | null {
+    const at = slot.queue.findIndex((p) => match(p.job));
+    if (at < 0) return null;
+    const [p] = slot.queue.splice(at, 1);
+    if (at === 0) this.begin(slot);
+    return p ?? null;
+  }
+
   private onMessage(slot: SlotRecord, msg: FromWorker): void {
+    if (msg.type === "fatal") {
+      this.broken(slot, msg.error);
+      return;
+    }
+    slot.alive = true;
+    if (msg.type === "ready") {
+      slot.build = msg.build;
+      return;
+    }
+    slot.deaths = 0;
     switch (msg.type) {
-      case "ready":
-        slot.build = msg.build;
-        return;
       case "loaded":
       case "load-error": {
+        const p = this.take(slot, (j) => j.kind === "load" && j.sceneId === msg.sceneId);
         // A failed load leaves the worker's previous scene in place.
         if (msg.type === "loaded") slot.loadedScene = msg.sceneId;
-        const load = slot.loads[0];
-        if (!load || load.sceneId !== msg.sceneId) return;
-        slot.loads.shift();
-        this.settleLoad(load, msg.type === "loaded" ? msg.info : new Error(msg.error));
+        if (p?.job.kind === "load" && p.job.load)
+          this.settleLoad(p.job.load, msg.type === "loaded" ? msg.info : new Error(msg.error));
+        this.pruneTexts();
+        // A slot that was replaced during a run gets its tiles once it has the scene.
+        this.dispatch();
         return;
       }
       case "tile":
       case "tile-error":
-        this.lanes.get("tile")?.receive(slot, msg);
-        this.dispatch();
-        return;
       case "mask-tile":
-      case "mask-error":
-        this.lanes.get("mask-tile")?.receive(slot, msg);
+      case "mask-error": {
+        const kind: TileKind = msg.type === "tile" || msg.type === "tile-error" ? "tile" : "mask-tile";
+        const lane = this.lanes.get(kind);
+        const p = this.take(
+          slot,
+          (j) =>
+            j.kind === "tile" &&
+            j.lane === lane &&
+            j.generation === msg.generation &&
+            j.tile.index === msg.tile.index,
+        );
+        if (lane && p?.job.kind === "tile")
+          lane.receive(slot.index, p.job, msg as TileReply<TileKind> | TileFailure);
         this.dispatch();
         return;
+      }
       case "trace":
       case "info":
       case "sweep-render":
       case "request-error": {
-        const p = this.pending.get(msg.requestId);
-        if (!p) return;
-        this.pending.delete(msg.requestId);
-        p.slot.requests -= 1;
-        if (msg.type === "request-error") p.reject(new Error(msg.error));
-        else if (msg.type !== p.type) p.reject(new Error(`a ${p.type} request got a ${msg.type} reply`));
-        else p.resolve(msg);
+        const p = this.take(slot, (j) => j.kind === "request" && j.requestId === msg.requestId);
+        const pending = p?.job.kind === "request" ? p.job.pending : null;
+        if (pending && !pending.abandoned) {
+          this.pending.delete(msg.requestId);
+          pending.slot.requests -= 1;
+          if (msg.type === "request-error") pending.reject(new Error(msg.error));
+          else if (msg.type !== pending.type)
+            pending.reject(new Error(`a ${pending.type} request got a ${msg.type} reply`));
+          else pending.resolve(msg);
+        }
         // A worker without requests may take tiles again (LabPool keeps mask tiles off busy ones).
         this.dispatch();
         return;
       }
-      case "fatal":
-        this.fail(msg.error);
-        return;
     }
   }
 }

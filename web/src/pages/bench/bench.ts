@@ -87,14 +87,14 @@ export async function run(req: BenchRequest = {}): Promise<BenchResult> {
   const sceneJson = req.sceneJson ?? classroomScene;
   const name = workerName("raytree-bench", req.simd ?? "auto");
   const pool = new RenderPool(
-    Array.from(
-      { length: workers },
-      () =>
+    {
+      size: workers,
+      make: () =>
         new Worker(new URL("../../render/worker.ts", import.meta.url), {
           type: "module",
           name,
         }) as unknown as WorkerLike,
-    ),
+    },
     () => performance.now(),
     { inFlight: req.inFlight ?? 2 },
   );

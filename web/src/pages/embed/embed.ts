@@ -47,8 +47,8 @@ const makeWorker = (): WorkerLike =>
     name: workerName("raytree-embed", simd),
   }) as unknown as WorkerLike;
 const workers = state.workers ?? Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
-const pool = new RenderPool(Array.from({ length: workers }, makeWorker));
-const tracer = new RenderPool([makeWorker()]);
+const pool = new RenderPool({ size: workers, make: makeWorker });
+const tracer = new RenderPool({ size: 1, make: makeWorker });
 
 const optionsJson = (): string => JSON.stringify(tracerOptions(state));
 

@@ -1,0 +1,51 @@
+// The page survives what the tracer cannot: a scene whose every pixel runs for ever, and then
+// another scene in the same tab, without a reload.
+import { expect, test, waitRendered } from "./fixtures";
+
+/**
+ * A closed mirror box around a sphere that both reflects and transmits everything (specular 1,
+ * transmission 1, ior 1): every hit on the sphere casts two children of full weight, the box lets
+ * none escape, so each pixel's tree grows as 2^depth up to max_depth 64 (the native CLI needs 1.5 s
+ * for one pixel at depth 28; at 64 it never finishes).
+ */
+const RUNAWAY_SCENE = {
+  camera: { eye: [0, 0, 2.5], target: [0, 0, 0], up: [0, 1, 0], fov_y_deg: 60, width: 256, height: 256 },
+  materials: {
+    mirror: { specular: 1 },
+    split: { specular: 1, transmission: 1, ior: 1 },
+  },
+  objects: [
+    { type: "box", min: [-3, -3, -3], max: [3, 3, 3], material: "mirror" },
+    { type: "sphere", center: [0, 0, 0], radius: 1.5, material: "split" },
+  ],
+  render: { max_depth: 64, min_contribution: 0 },
+};
+
+test("a runaway scene does not stop the tab: the default lesson renders right after it", async ({ page }) => {
+  // A lesson without settings overrides (they would cap max_depth), and not the default one (the
+  // edit is kept per lesson, and the default lesson must come back as itself).
+  await page.goto("./?lesson=five-terms");
+  await waitRendered(page);
+  const image = page.getByTestId("image");
+  await page.getByText("Scene JSON").click();
+  await page.getByTestId("scene-text").fill(JSON.stringify(RUNAWAY_SCENE, null, 2));
+  await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
+  await expect(page.getByTestId("lesson-title")).toContainText("edited scene");
+  await expect(image).toHaveAttribute("data-render-state", "rendering");
+  // It really runs away: still rendering seconds later, with the selected pixel's trace running too.
+  await page.waitForTimeout(4_000);
+  await expect(image).toHaveAttribute("data-render-state", "rendering");
+  await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-tree-state", "loading");
+
+  const t0 = Date.now();
+  await page.getByTestId("lesson-select").selectOption("classroom");
+  await expect(page.getByTestId("lesson-title")).not.toContainText("edited scene");
+  await waitRendered(page);
+  const renderedMs = Date.now() - t0;
+  // The lesson's pixel is traced on the (replaced) inspection worker too.
+  await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-tree-state", "ready");
+  const treeMs = Date.now() - t0;
+  console.log(`runaway scene → default lesson: rendered after ${renderedMs} ms, its tree after ${treeMs} ms`);
+  expect(renderedMs).toBeLessThan(15_000);
+  await expect(page.getByTestId("scene-errors")).not.toHaveAttribute("data-state", "error");
+});
