@@ -1,14 +1,17 @@
-// The core's validate() on the page's own thread (the scene editor checks every edit with it; the
-// workers only ever load scenes that passed). Loads the plain wasm build once, on first use.
-import type { ValidationResult, WasmModule } from "../core/types";
-import init, * as api from "../wasm-pkg/raytree_wasm.js";
-import wasmUrl from "../wasm-pkg/raytree_wasm_bg.wasm?url";
+// The scene editor's validate(): the core's validate() in a worker of its own (validator.ts), so the
+// page's thread stays free while a large scene is checked. The worker starts on first use.
+import type { ValidationResult } from "../core/types";
+import { SceneValidator, type ValidatorWorkerLike } from "./validator";
 
-let ready: Promise<unknown> | null = null;
+let validator: SceneValidator | null = null;
 
-export async function validateScene(text: string): Promise<ValidationResult> {
-  ready ??= init({ module_or_path: wasmUrl });
-  await ready;
-  const core: WasmModule = api;
-  return JSON.parse(core.validate(text)) as ValidationResult;
+export function validateScene(text: string): Promise<ValidationResult> {
+  validator ??= new SceneValidator(
+    () =>
+      new Worker(new URL("./validateWorker.ts", import.meta.url), {
+        type: "module",
+        name: "raytree-validate",
+      }) as unknown as ValidatorWorkerLike,
+  );
+  return validator.validate(text);
 }
