@@ -49,3 +49,44 @@ test("a runaway scene does not stop the tab: the default lesson renders right af
   expect(renderedMs).toBeLessThan(15_000);
   await expect(page.getByTestId("scene-errors")).not.toHaveAttribute("data-state", "error");
 });
+
+test("the editor checks the scene in a worker and refuses files over its limits before reading them", async ({
+  page,
+}) => {
+  await page.goto("./?lesson=five-terms");
+  await waitRendered(page);
+  await page.getByText("Scene JSON").click();
+  const status = page.getByTestId("editor-status");
+  const box = page.getByTestId("scene-text");
+  const scene = JSON.parse(await box.inputValue());
+  scene.background = [0.5, 0.1, 0.1];
+  await box.fill(JSON.stringify(scene, null, 2));
+  await expect(status).toHaveAttribute("data-state", "valid");
+  // validate() ran off the page's thread, in the validation worker.
+  expect(page.workers().some((w) => /validateWorker/.test(w.url()))).toBe(true);
+  const before = await box.inputValue();
+
+  await page.getByTestId("scene-open-file").setInputFiles({
+    name: "huge.scene.json",
+    mimeType: "application/json",
+    buffer: Buffer.alloc(8 * 1024 * 1024 + 1, " "),
+  });
+  await expect(status).toHaveText("Could not open huge.scene.json:");
+  await expect(page.getByTestId("editor-errors")).toContainText(
+    "huge.scene.json is 8 MB; scene files of up to 8 MB can be opened.",
+  );
+  await expect(box).toHaveValue(before);
+
+  const faces = "f 1 2 3\n".repeat(100_001);
+  await page.getByTestId("obj-file").setInputFiles({
+    name: "dense.obj",
+    mimeType: "text/plain",
+    buffer: Buffer.from(`v 0 0 0\nv 1 0 0\nv 0 1 0\n${faces}`),
+  });
+  await expect(status).toHaveText("Could not import dense.obj:");
+  await expect(page.getByTestId("editor-errors")).toContainText(
+    "dense.obj has more than 100,000 triangles; meshes of up to that many can be imported.",
+  );
+  await expect(box).toHaveValue(before);
+  await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "done");
+});

@@ -2,12 +2,24 @@
 // validate() (errors marked at their line); a valid scene is applied after a short pause, an invalid
 // one keeps the last good render. Edits persist per lesson in localStorage (the text as typed and the
 // last valid text), so a reload keeps them and a bad edit never loses work. Open/save a scene file,
-// import a Wavefront OBJ mesh, reset to the lesson's scene.
+// import a Wavefront OBJ mesh (both within the limits of fileLimits.ts, checked before a file is read
+// whole), reset to the lesson's scene. Validation runs off the page's thread (`validate`).
 import { diagnosticText } from "../core/errors";
 import type { Diagnostic, ValidationResult } from "../core/types";
+import { MAX_OBJ_TRIANGLES, objFileProblem, sceneFileProblem } from "./fileLimits";
 import { objProblemText, parseObj } from "./obj";
 
 const KEY = "raytreelab:scene:";
+
+/** Up to this many lines the gutter draws every line number; past it only those in view. */
+const GUTTER_ALL_LINES = 2_000;
+
+/** The lines of `text` (newlines + 1), counted without splitting it. */
+export function lineCount(text: string): number {
+  let n = 1;
+  for (let i = text.indexOf("\n"); i >= 0; i = text.indexOf("\n", i + 1)) n++;
+  return n;
+}
 
 export interface StoredEdit {
   /** The text as last typed (may be invalid). */
@@ -28,21 +40,65 @@ export function loadEdit(storage: Storage | null, lessonId: string): StoredEdit 
   return null;
 }
 
-export function saveEdit(storage: Storage | null, lessonId: string, e: StoredEdit | null): void {
+/**
+ * The longest edit (text and last valid text together, characters) kept in localStorage. Browsers
+ * give a page about 5 MB there, and writing it happens on every keystroke, so a larger edit (an
+ * imported mesh) is not kept: a reload brings back the lesson's scene, not an older edit.
+ */
+export const MAX_STORED_EDIT_CHARS = 1_000_000;
+
+/** Keeps (or with null forgets) a lesson's edit; returns false when it was too large to keep. */
+export function saveEdit(storage: Storage | null, lessonId: string, e: StoredEdit | null): boolean {
+  const tooLarge = e !== null && e.text.length + e.good.length > MAX_STORED_EDIT_CHARS;
   try {
-    if (e === null) storage?.removeItem(KEY + lessonId);
+    if (e === null || tooLarge) storage?.removeItem(KEY + lessonId);
     else storage?.setItem(KEY + lessonId, JSON.stringify(e));
   } catch {
     // storage full or blocked: the edit still lives in the page
   }
+  return !tooLarge;
 }
 
-/** Compacts arrays of numbers onto one line (for JSON.stringify(…, 2) output). */
+/**
+ * Arrays of numbers (a vec3, a triangle) per line in compactJson's output. A textarea's layout
+ * costs by the line far more than by the character (Chromium: 5 MB as 150k lines takes ~4 s to lay
+ * out, as 9k lines ~0.5 s, and that again on every keystroke), so a mesh's rows share lines.
+ */
+export const NUMBER_ARRAYS_PER_LINE = 16;
+
+/**
+ * JSON.stringify(…, 2) with every array of numbers on one line, and runs of such arrays in one
+ * array (a mesh's positions or triangles) NUMBER_ARRAYS_PER_LINE to a line.
+ */
 export function compactJson(v: unknown): string {
-  return JSON.stringify(v, null, 2).replace(
+  const text = JSON.stringify(v, null, 2).replace(
     /\[\s+((?:-?[\d.eE+-]+,\s*)*-?[\d.eE+-]+)\s+\]/g,
     (_, inner: string) => `[${inner.split(/,\s*/).join(", ")}]`,
   );
+  const out: string[] = [];
+  let run: string[] = [];
+  let indent = "";
+  const flush = () => {
+    for (let i = 0; i < run.length; i += NUMBER_ARRAYS_PER_LINE)
+      out.push(indent + run.slice(i, i + NUMBER_ARRAYS_PER_LINE).join(" "));
+    run = [];
+  };
+  for (const line of text.split("\n")) {
+    const m = /^(\s*)(\[[^[\]{}"]*\],?)$/.exec(line);
+    // A row of a run: its indent, and the run so far ended with a comma (it is not the last).
+    if (m && (run.length === 0 || (m[1] === indent && run[run.length - 1]?.endsWith(",")))) {
+      indent = m[1] ?? "";
+      run.push(m[2] ?? "");
+      continue;
+    }
+    flush();
+    if (m) {
+      indent = m[1] ?? "";
+      run.push(m[2] ?? "");
+    } else out.push(line);
+  }
+  flush();
+  return out.join("\n");
 }
 
 /** Adds an OBJ mesh to a scene text as a mesh object; returns the new text or the problems. */
@@ -53,6 +109,12 @@ export function addObjMesh(
 ): { text: string; added: number } | { errors: string[] } {
   const mesh = parseObj(objText);
   if (mesh.errors.length) return { errors: mesh.errors.map(objProblemText) };
+  if (mesh.triangles.length > MAX_OBJ_TRIANGLES)
+    return {
+      errors: [
+        `the mesh has ${mesh.triangles.length.toLocaleString("en")} triangles; meshes of up to ${MAX_OBJ_TRIANGLES.toLocaleString("en")} can be imported`,
+      ],
+    };
   let scene: { objects?: unknown[] };
   try {
     scene = JSON.parse(sceneText) as { objects?: unknown[] };
@@ -72,6 +134,7 @@ export interface EditorOptions {
   /** Where the extra buttons go (after the textarea's row). */
   container: HTMLElement;
   storage: Storage | null;
+  /** The core's validate() of `text` (validateScene.ts runs it in a worker); may reject. */
   validate(text: string): Promise<ValidationResult>;
   /** Load and render this (valid) scene text. */
   apply(text: string): void;
@@ -101,6 +164,9 @@ export class SceneEditor {
   private seq = 0;
   private lastGood = "";
   private lines = 0;
+  /** The gutter's marks by line, and the range of lines it has drawn (null: draw again). */
+  private marks = new Map<number, { cls: string; msgs: string[] }>();
+  private drawn: { first: number; last: number } | null = null;
 
   constructor(o: EditorOptions) {
     this.o = o;
@@ -125,9 +191,7 @@ export class SceneEditor {
     wrap.after(this.status, this.list);
 
     ta.addEventListener("input", () => this.changed());
-    ta.addEventListener("scroll", () => {
-      this.gutter.scrollTop = ta.scrollTop;
-    });
+    ta.addEventListener("scroll", () => this.drawGutter());
     new ResizeObserver(() => {
       this.gutter.style.height = `${ta.offsetHeight}px`;
     }).observe(ta);
@@ -144,9 +208,11 @@ export class SceneEditor {
     openBtn.addEventListener("click", () => openInput.click());
     openInput.addEventListener("change", async () => {
       const f = openInput.files?.[0];
-      if (!f) return;
-      this.setText(await f.text());
       openInput.value = "";
+      if (!f) return;
+      const problem = sceneFileProblem(f.name, f.size);
+      if (problem) this.refuseFile(`Could not open ${f.name}:`, problem);
+      else this.setText(await f.text());
     });
     const saveBtn = button("Save scene file", "scene-save", "Download the editor's scene as a JSON file");
     saveBtn.addEventListener("click", () => {
@@ -181,9 +247,12 @@ export class SceneEditor {
     objBtn.addEventListener("click", () => objInput.click());
     objInput.addEventListener("change", async () => {
       const f = objInput.files?.[0];
-      if (!f) return;
-      this.importObj(await f.text(), f.name);
       objInput.value = "";
+      if (!f) return;
+      this.setStatus("pending", `Reading ${f.name}…`, false);
+      const problem = await objFileProblem(f, f.name);
+      if (problem) this.refuseFile(`Could not import ${f.name}:`, problem);
+      else this.importObj(await f.text(), f.name);
     });
     obj.append(lab, objBtn, objInput);
     o.container.append(row, obj);
@@ -242,6 +311,12 @@ export class SceneEditor {
     }
     this.setText(r.text);
     this.setStatus("pending", `Imported ${name}: ${r.added} triangles (material ${material}). Checking…`);
+  }
+
+  /** A file was not read (too large): says why; the editor's text is untouched. */
+  private refuseFile(status: string, problem: string): void {
+    this.setStatus("invalid", status, false);
+    this.fillList([{ text: problem, line: null }]);
   }
 
   private refreshMaterials(): void {
@@ -310,18 +385,25 @@ export class SceneEditor {
     const id = this.o.lessonId();
     const changed = text !== this.lastGood;
     this.lastGood = text;
+    let kept = true;
     if (id) {
       if (text === this.o.lessonScene()) saveEdit(this.o.storage, id, null);
-      else saveEdit(this.o.storage, id, { text, good: text });
+      else kept = saveEdit(this.o.storage, id, { text, good: text });
     }
-    this.setStatus("valid", changed ? "Valid — rendering the edited scene." : "Valid.");
+    const note = kept ? "" : " (Too large to keep in this browser: a reload brings back the lesson's scene.)";
+    this.setStatus("valid", `${changed ? "Valid — rendering the edited scene." : "Valid."}${note}`);
     if (apply && changed) this.o.apply(text);
   }
 
-  private setStatus(state: "valid" | "invalid" | "pending", text: string): void {
+  /** `textInvalid`: whether the editor's text is what is wrong (not, e.g., a refused file). */
+  private setStatus(
+    state: "valid" | "invalid" | "pending",
+    text: string,
+    textInvalid = state === "invalid",
+  ): void {
     this.status.dataset.state = state;
     this.status.textContent = text;
-    this.o.textarea.setAttribute("aria-invalid", String(state === "invalid"));
+    this.o.textarea.setAttribute("aria-invalid", String(textInvalid));
   }
 
   private fillList(items: { text: string; line: number | null }[]): void {
@@ -354,13 +436,13 @@ export class SceneEditor {
   }
 
   private renderGutterCount(text: string): void {
-    const n = text.split("\n").length;
+    const n = lineCount(text);
     if (n !== this.lines) this.renderGutter([], n);
   }
 
+  /** Sets the gutter's line count and marks (errors and warnings at their lines), and draws it. */
   private renderGutter(marks: { d: Diagnostic; cls: string }[], count?: number): void {
-    const n = count ?? this.o.textarea.value.split("\n").length;
-    this.lines = n;
+    this.lines = count ?? lineCount(this.o.textarea.value);
     const byLine = new Map<number, { cls: string; msgs: string[] }>();
     for (const { d, cls } of marks) {
       if (d.line == null) continue;
@@ -369,10 +451,44 @@ export class SceneEditor {
       e.msgs.push(diagnosticText(d));
       byLine.set(d.line, e);
     }
+    this.marks = byLine;
+    this.drawn = null;
+    this.drawGutter();
+  }
+
+  /**
+   * Draws the gutter's line numbers: all of them up to GUTTER_ALL_LINES lines; past that only the
+   * ones in view (and a margin), between spacers as tall as the lines left out, so a mesh of 100k
+   * lines costs a hundred elements, not 100k (redrawn as the text scrolls).
+   */
+  private drawGutter(): void {
+    const ta = this.o.textarea;
+    let first = 1;
+    let last = this.lines;
+    let lh = 0;
+    if (this.lines > GUTTER_ALL_LINES) {
+      lh = Number.parseFloat(getComputedStyle(this.gutter).lineHeight) || 16;
+      const margin = 100;
+      first = Math.max(1, Math.floor(ta.scrollTop / lh) + 1 - margin);
+      last = Math.min(this.lines, first + Math.ceil(ta.clientHeight / lh) + 2 * margin);
+    }
+    const d = this.drawn;
+    const inView = Math.floor(ta.scrollTop / (lh || 1)) + 1;
+    if (d && d.first <= Math.max(1, inView - 20) && d.last >= Math.min(this.lines, inView + 60)) {
+      this.gutter.scrollTop = ta.scrollTop;
+      return;
+    }
+    this.drawn = { first, last };
     const frag = document.createDocumentFragment();
-    for (let i = 1; i <= n; i++) {
+    const spacer = (lines: number) => {
       const div = document.createElement("div");
-      const m = byLine.get(i);
+      div.style.height = `${lines * lh}px`;
+      frag.append(div);
+    };
+    if (first > 1) spacer(first - 1);
+    for (let i = first; i <= last; i++) {
+      const div = document.createElement("div");
+      const m = this.marks.get(i);
       div.textContent = m ? `● ${i}` : String(i);
       if (m) {
         div.className = m.cls;
@@ -382,7 +498,8 @@ export class SceneEditor {
       }
       frag.append(div);
     }
+    if (last < this.lines) spacer(this.lines - last);
     this.gutter.replaceChildren(frag);
-    this.gutter.scrollTop = this.o.textarea.scrollTop;
+    this.gutter.scrollTop = ta.scrollTop;
   }
 }
