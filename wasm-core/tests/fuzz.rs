@@ -264,7 +264,7 @@ fn big_mesh(n: usize, bad_index: bool) -> String {
 }
 
 #[test]
-#[ignore = "known finding: locating the diagnostics of a large file costs ~70 bytes of heap and ~0.6 s per input megabyte"]
+#[ignore = "known finding: locating the diagnostics of a large file costs ~70 bytes of heap per input byte and ~0.6 s per megabyte"]
 fn known_large_files_stay_within_the_memory_bound() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     // One million positions (the format allows four): 12 MB of text, one bad index.
