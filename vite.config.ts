@@ -1,13 +1,30 @@
 import { fileURLToPath } from "node:url";
+import type { Plugin } from "vite";
 import { defineConfig } from "vitest/config";
 
 const repoRoot = fileURLToPath(new URL(".", import.meta.url));
+
+/**
+ * The pages' Content-Security-Policy (a <meta> in each web/*.html) allows style elements only from
+ * files, which is what the build makes. The dev server instead injects the CSS that modules import
+ * as <style> elements, so there, and only there, the policy also allows inline style elements.
+ */
+function devServerCsp(): Plugin {
+  return {
+    name: "raytree-dev-csp",
+    apply: "serve",
+    transformIndexHtml(html) {
+      return html.replace(/(style-src-elem 'self')(?=[;"])/, "$1 'unsafe-inline'");
+    },
+  };
+}
 
 export default defineConfig({
   root: "web",
   // Relative base: the built site works from any folder of any static server.
   base: "./",
   publicDir: false,
+  plugins: [devServerCsp()],
   build: {
     outDir: "../dist",
     emptyOutDir: true,

@@ -90,3 +90,79 @@ test("the editor checks the scene in a worker and refuses files over its limits 
   await expect(box).toHaveValue(before);
   await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "done");
 });
+
+/** Records CSP violations: the page's own events, and console reports from the page and its workers. */
+async function watchCsp(page: import("@playwright/test").Page): Promise<() => Promise<string[]>> {
+  const reports: string[] = [];
+  const fromConsole = (where: string) => (msg: import("@playwright/test").ConsoleMessage) => {
+    if (/Content.Security.Policy|Refused to/i.test(msg.text())) reports.push(`${where}: ${msg.text()}`);
+  };
+  page.on("console", fromConsole("page console"));
+  page.on("worker", (w) => w.on("console", fromConsole(`worker ${w.url()}`)));
+  await page.addInitScript(() => {
+    const seen: string[] = [];
+    (window as unknown as { cspViolations: string[] }).cspViolations = seen;
+    document.addEventListener("securitypolicyviolation", (e) =>
+      seen.push(
+        `${e.effectiveDirective} blocked ${e.blockedURI || "inline"} (${e.sourceFile}:${e.lineNumber})`,
+      ),
+    );
+  });
+  return async () => [
+    ...reports,
+    ...(await page.evaluate(() => (window as unknown as { cspViolations: string[] }).cspViolations)),
+  ];
+}
+
+test("every page runs under its Content-Security-Policy without a violation", async ({ page }) => {
+  const violations = await watchCsp(page);
+  const policies = new Set<string>();
+  page.on("response", (r) => {
+    const p = r.headers()["content-security-policy"];
+    if (p && /\.(html|js)$/.test(new URL(r.url()).pathname)) policies.add(p);
+  });
+
+  // The app: the lesson text (marked, KaTeX, DOMPurify), the image, the tree, the stepper's
+  // formulas, the inspection view, the editor's validation worker.
+  await page.goto("./");
+  await waitRendered(page);
+  await expect(page.getByTestId("lesson-body").locator(".katex").first()).toBeVisible();
+  await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-tree-state", "ready");
+  await expect(page.locator("#inspect-stack")).toHaveAttribute("data-render-state", "done");
+  await page.getByText("Scene JSON").click();
+  await page.getByTestId("scene-text").press("End");
+  await page.keyboard.type(" ");
+  await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
+  // The epsilon lab's workers and its highlight layer.
+  await page.goto("./?lab=epsilon&preset=acne&highlight=1&offset=none");
+  await waitRendered(page);
+  await expect(page.locator("#self-hit-count")).toHaveAttribute("data-state", "done");
+  expect(await violations()).toEqual([]);
+
+  await page.goto("./embed.html?lesson=classroom");
+  await waitRendered(page);
+  expect(await violations()).toEqual([]);
+
+  await page.goto("./bench.html?workers=1&runs=1");
+  await expect(page.getByTestId("bench-result")).toContainText("ms", { timeout: 60_000 });
+  expect(await violations()).toEqual([]);
+
+  // The policy is in force: an inline script is refused (on a page of its own, since the refusal is
+  // logged as a console error, which fails a test's own page).
+  const control = await page.context().newPage();
+  await control.goto("./bench.html");
+  const ran = await control.evaluate(async () => {
+    const refused = new Promise<string>((resolve) =>
+      document.addEventListener("securitypolicyviolation", (e) => resolve(e.effectiveDirective)),
+    );
+    const s = document.createElement("script");
+    s.textContent = "window.inlineRan = true";
+    document.head.append(s);
+    return { ran: (window as unknown as { inlineRan?: boolean }).inlineRan === true, refused: await refused };
+  });
+  expect(ran).toEqual({ ran: false, refused: "script-src-elem" });
+  await control.close();
+  // The server sent the same policy with the pages and the workers' scripts.
+  expect(policies.size).toBe(1);
+  expect([...policies][0]).toContain("'wasm-unsafe-eval'");
+});
