@@ -32,18 +32,22 @@ test("a runaway scene does not stop the tab: the default lesson renders right af
   await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
   await expect(page.getByTestId("lesson-title")).toContainText("edited scene");
   await expect(image).toHaveAttribute("data-render-state", "rendering");
-  // It really runs away: still rendering seconds later, with the selected pixel's trace running too.
-  await page.waitForTimeout(4_000);
+  // The selected pixel's tree fails with a reason instead of freezing the tab: too large to show
+  // (the core's ray budget bounds it at ~150 MB of JSON) or, without a budget, past its deadline.
+  const tree = page.getByTestId("ray-tree");
+  await expect(tree).toHaveAttribute("data-tree-state", "error", { timeout: 40_000 });
+  await expect(page.locator("#tree-status")).toContainText(/too large to show|longer than 20 s/);
+  console.log(`the runaway pixel's tree: ${await page.locator("#tree-status").textContent()}`);
+  // The image really runs away: still rendering.
   await expect(image).toHaveAttribute("data-render-state", "rendering");
-  await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-tree-state", "loading");
 
   const t0 = Date.now();
   await page.getByTestId("lesson-select").selectOption("classroom");
   await expect(page.getByTestId("lesson-title")).not.toContainText("edited scene");
   await waitRendered(page);
   const renderedMs = Date.now() - t0;
-  // The lesson's pixel is traced on the (replaced) inspection worker too.
-  await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-tree-state", "ready");
+  // The lesson's pixel is traced on the inspection worker too.
+  await expect(tree).toHaveAttribute("data-tree-state", "ready");
   const treeMs = Date.now() - t0;
   console.log(`runaway scene → default lesson: rendered after ${renderedMs} ms, its tree after ${treeMs} ms`);
   expect(renderedMs).toBeLessThan(15_000);

@@ -109,3 +109,23 @@ export function trapText(e: unknown): string {
   const name = e instanceof Error ? e.name : "";
   return `the wasm tracer trapped (${name && name !== "Error" ? `${name}: ` : ""}${e instanceof Error ? e.message : String(e)})`;
 }
+
+/**
+ * The largest ray tree, in JSON characters, a worker sends to the page (about 5,000 rays; the
+ * heaviest lesson pixel's tree is under 100 KB). Past it the page would spend seconds parsing the
+ * tree and drawing its panel: a pixel of a scene whose rays do not decay can fill the core's ray
+ * budget with a tree of 150 MB.
+ */
+export const MAX_TREE_JSON_CHARS = 8 * 1024 * 1024;
+
+/** Why tree JSON `tree` is not sent to the page, or null when it may be. */
+export function treeSizeProblem(tree: string, limit = MAX_TREE_JSON_CHARS): string | null {
+  if (tree.length <= limit) return null;
+  let rays = 0;
+  for (let i = tree.indexOf('"kind":'); i >= 0; i = tree.indexOf('"kind":', i + 7)) rays++;
+  const mb = (n: number) => `${Math.round(n / 1e5) / 10} MB`;
+  return (
+    `this pixel's ray tree is too large to show (${rays.toLocaleString("en")} rays, ${mb(tree.length)} of JSON; ` +
+    `the page shows up to ${mb(limit)}): lower max_depth or raise min_contribution`
+  );
+}

@@ -12,7 +12,7 @@ import * as simdApi from "../wasm-pkg-simd/raytree_wasm.js";
 import initSimd, { Tracer as SimdTracer } from "../wasm-pkg-simd/raytree_wasm.js";
 import simdUrl from "../wasm-pkg-simd/raytree_wasm_bg.wasm?url";
 import { countMask, maskToRgba } from "./mask";
-import { type FromWorker, failureFor, isTrap, type ToWorker, trapText } from "./protocol";
+import { type FromWorker, failureFor, isTrap, type ToWorker, trapText, treeSizeProblem } from "./protocol";
 import { chooseBuild, type WasmBuild } from "./simd";
 
 declare const self: DedicatedWorkerGlobalScope;
@@ -103,7 +103,11 @@ function answer(msg: ToWorker): void {
     case "trace": {
       // A pixel of the image is always traced with the scene's own camera.
       const t = tracerFor(msg.sceneId, msg.options, null);
-      send({ type: "trace", requestId: msg.requestId, tree: t.trace_pixel(msg.x, msg.y) });
+      const tree = t.trace_pixel(msg.x, msg.y);
+      // A tree too large for the page fails here, before it is copied to the page's thread.
+      const problem = treeSizeProblem(tree);
+      if (problem) throw new Error(problem);
+      send({ type: "trace", requestId: msg.requestId, tree });
       return;
     }
     case "info": {

@@ -3,7 +3,7 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from "vitest";
 import { FakeTracerWorker, type Fault, TRAP_TEXT } from "./fakeWorker";
 import { RenderPool } from "./pool";
-import { isTrap, type ToWorker, trapText } from "./protocol";
+import { isTrap, type ToWorker, trapText, treeSizeProblem } from "./protocol";
 import { makeTiles, type Tile } from "./tiles";
 import { DEFAULT_DEADLINES, SLOT_DEATH_LIMIT, type TileRunHandlers, WorkerPool } from "./workerPool";
 
@@ -309,6 +309,18 @@ describe("isTrap", () => {
     ).toBe(true);
     expect(trapText(new WebAssembly.RuntimeError("unreachable"))).toBe(
       "the wasm tracer trapped (RuntimeError: unreachable)",
+    );
+  });
+});
+
+describe("treeSizeProblem", () => {
+  it("lets a tree up to the limit through and says how large one past it is", () => {
+    const node = '{"kind":"primary","children":[]}';
+    expect(treeSizeProblem(node, node.length)).toBeNull();
+    const tree = `[${Array.from({ length: 3_000 }, () => node).join(",")}]`;
+    expect(treeSizeProblem(tree, 50_000)).toBe(
+      "this pixel's ray tree is too large to show (3,000 rays, 0.1 MB of JSON; the page shows up to 0.1 MB): " +
+        "lower max_depth or raise min_contribution",
     );
   });
 });
