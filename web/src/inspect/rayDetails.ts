@@ -1,70 +1,118 @@
-// The selected ray's details: every number the core reported for one node of the tree.
+// The selected ray's details: every number the core reported for one node of the tree, each row
+// under the tree JSON's own field name (treeText.ts FIELDS), so the words of the lessons, the CLI
+// and docs/ray-tree.md are the words on the page.
 
 import type { RayNode, RenderSettings } from "../core/types";
 import { el } from "../lib/dom";
 import { KIND_COLOURS } from "./draw";
-import { colour, num, prunedLabel, vec } from "./treeText";
+import {
+  colour,
+  FIELDS,
+  type FieldName,
+  frontDot,
+  hasTiny,
+  num,
+  numAgainst,
+  objectName,
+  prunedLabel,
+  TINY_NOTE,
+  vec,
+} from "./treeText";
 
-/** The six terms of a hit, on one line. */
+/** The six terms of a hit, on one line (amounts below 10⁻⁶ as ≈0). */
 export function termsLine(n: RayNode): string {
   if (!n.terms) return "";
   const t = n.terms;
   return `emission ${colour(t.emission)} · ambient ${colour(t.ambient)} · diffuse ${colour(t.diffuse)} · specular ${colour(t.specular)} · reflected ${colour(t.reflected)} · transmitted ${colour(t.transmitted)}`;
 }
 
-/** The label/value rows shown for a node. */
-export function detailRows(n: RayNode, settings: RenderSettings): [string, string][] {
-  const rows: [string, string][] = [
-    ["ray", `${n.kind}, depth ${n.depth}`],
-    ["origin", vec(n.origin, 4)],
-    ["direction", vec(n.direction, 4)],
-    ["weight", colour(n.weight, 4)],
+/** One row: the field names it shows (its label) and the value. */
+export type DetailRow = [FieldName[], string];
+
+/** The rows shown for a node. */
+export function detailRows(n: RayNode, settings: RenderSettings): DetailRow[] {
+  const rows: DetailRow[] = [
+    [["kind"], n.kind],
+    [
+      ["depth"],
+      n.kind === "shadow"
+        ? `${n.depth} (a shadow ray has its hit's depth)`
+        : `${n.depth} (tree depth; rDepth = max_depth − depth = ${settings.max_depth - n.depth} remaining)`,
+    ],
+    [["origin"], vec(n.origin, 4)],
+    [["direction"], vec(n.direction, 4)],
+    [["weight"], colour(n.weight, 4)],
   ];
-  if (n.surface_point) rows.push(["surface point", vec(n.surface_point, 6)]);
-  if (n.offset)
-    rows.push(["ε offset", `${vec(n.offset, 3)} · |offset| ${num(n.offset_length, 3)} (${n.offset_method})`]);
+  if (n.surface_point) rows.push([["surface_point"], vec(n.surface_point, 6)]);
+  if (n.offset) {
+    rows.push([["offset"], vec(n.offset, 3)]);
+    rows.push([["offset_length", "offset_method"], `${num(n.offset_length, 3)} (${n.offset_method})`]);
+  }
   if (n.kind === "shadow") {
-    rows.push([
-      "light",
-      `#${n.light ?? "?"} at ${vec(n.light_position ?? null)} · distance ${num(n.light_distance, 4)}`,
-    ]);
-    rows.push([
-      "verdict",
-      n.pruned ? prunedLabel(n, settings) : n.blocked ? `blocked by object #${n.hit?.object}` : "lit",
-    ]);
+    rows.push([["light"], `#${n.light ?? "?"} at ${vec(n.light_position ?? null)}`]);
+    rows.push([["light_distance"], num(n.light_distance, 4)]);
+    if (!n.pruned)
+      rows.push([
+        ["blocked"],
+        n.blocked
+          ? `true: by ${objectName(n.hit)} at hit.t = ${num(n.hit?.t, 4)}`
+          : "false: the light is visible",
+      ]);
   }
   if (n.hit) {
     const h = n.hit;
     rows.push([
-      "hit",
-      `${h.material} ${h.object_type} #${h.object}${h.triangle !== null ? ` triangle ${h.triangle}` : ""} at t = ${num(h.t, 6)}`,
+      ["hit.object"],
+      `${objectName(h)}${h.triangle !== null ? `, hit.triangle ${h.triangle}` : ""}`,
     ]);
-    rows.push(["point", vec(h.point, 5)]);
-    rows.push(["normal (toward ray start)", vec(h.normal, 4)]);
+    rows.push([["hit.t"], num(h.t, 6)]);
+    rows.push([["hit.point"], vec(h.point, 5)]);
+    rows.push([["hit.normal"], `${vec(h.normal, 4)}, toward the ray's start`]);
+    const f = frontDot(n);
     rows.push([
-      "side",
-      `${h.entering ? "entering" : "leaving"} · n_in ${num(h.n_in, 4)} → n_out ${num(h.n_out, 4)}`,
+      ["entering"],
+      f
+        ? `${h.entering}: d·N_front = ${num(f.dNFront, 4)} ${h.entering ? "< 0" : f.dNFront > 0 ? "> 0" : "= 0"}`
+        : String(h.entering),
     ]);
+    rows.push([["n_in", "n_out"], `${num(h.n_in, 4)} → ${num(h.n_out, 4)}`]);
+    if (h.self_hit) rows.push([["self_hit"], "true: the ray re-hit the surface it left"]);
     if (h.refraction) {
       const r = h.refraction;
+      rows.push([["beta"], num(r.beta, 4)]);
+      rows.push([["cos_in"], num(r.cos_in, 4)]);
+      rows.push([["theta_in_deg"], `θin = ${num(r.theta_in_deg, 4)}°`]);
+      rows.push([["sin2_out"], `${numAgainst(r.sin2_out, 1, 4)} ${r.sin2_out > 1 ? "> 1" : "≤ 1"}`]);
       rows.push([
-        "Snell",
-        `β = ${num(r.beta, 4)} · cos θin ${num(r.cos_in, 4)} · θin ${num(r.theta_in_deg, 4)}° · sin²θout ${num(r.sin2_out, 4)} · θout ${r.theta_out_deg === null ? "— (total internal reflection)" : `${num(r.theta_out_deg, 4)}°`}`,
+        ["theta_out_deg"],
+        r.theta_out_deg === null ? "null" : `θout = ${num(r.theta_out_deg, 4)}°`,
       ]);
+      rows.push([["tir"], r.tir ? "true: no transmitted ray (total internal reflection)" : "false"]);
     }
   } else if (n.kind !== "shadow" && !n.pruned)
-    rows.push(["hit", "none: the ray leaves the scene (background)"]);
-  if (n.terms) rows.push(["terms", termsLine(n)]);
-  rows.push(["colour", colour(n.color, 4)]);
-  if (n.pruned) rows.push(["pruned", prunedLabel(n, settings)]);
+    rows.push([["hit"], "null: the ray leaves the scene (background)"]);
+  if (n.terms)
+    rows.push([["terms"], termsLine(n) + (Object.values(n.terms).some(hasTiny) ? ` (${TINY_NOTE})` : "")]);
+  rows.push([["color"], colour(n.color, 4)]);
+  if (n.pruned)
+    rows.push([["pruned"], `${n.pruned}: not cast (${prunedLabel(n, settings).replace(/^pruned: /, "")})`]);
   return rows;
 }
 
 /** Shows `n`'s rows in `host` under a heading in the ray kind's colour. */
 export function showRayDetails(host: HTMLElement, n: RayNode, settings: RenderSettings): void {
   const dl = el("dl");
-  for (const [k, v] of detailRows(n, settings)) dl.append(el("dt", {}, k), el("dd", {}, v));
-  const h = el("h4", {}, "Selected ray");
+  for (const [names, v] of detailRows(n, settings)) {
+    const dt = el("dt");
+    names.forEach((name, i) => {
+      if (i) dt.append(", ");
+      const c = el("code", {}, name);
+      c.title = FIELDS[name];
+      dt.append(c);
+    });
+    dl.append(dt, el("dd", {}, v));
+  }
+  const h = el("h4", {}, `Selected ray: ${n.kind}, depth ${n.depth}`);
   h.style.margin = "0 0 4px";
   h.style.color = n.pruned ? "var(--pruned)" : KIND_COLOURS[n.kind];
   host.replaceChildren(h, dl);

@@ -38,8 +38,18 @@ describe("TreePanel", () => {
     expect(e.tree.dataset.pixel).toBe("7,8");
     expect(e.pixel.textContent).toBe("7,8");
     expect(e.status.textContent).toContain(`Pixel 7,8 → rgb8`);
-    expect(e.status.textContent).toContain(`${app.state.flat.length} rays`);
+    // the rays cast and the nodes of rays not cast (pruned stubs, lights behind), told apart
+    const notCast = app.state.flat.filter((f) => f.node.pruned !== null).length;
+    expect(notCast).toBeGreaterThan(0);
+    expect(e.status.textContent).toContain(
+      `${app.state.flat.length - notCast} rays cast + ${notCast} not cast`,
+    );
+    expect(e.status.dataset.notCast).toBe(String(notCast));
     expect(e.details.textContent).toContain("primary, depth 0");
+    // the details are labelled with the tree's field names
+    const labels = [...e.details.querySelectorAll("dt code")].map((c) => c.textContent);
+    expect(labels).toContain("hit.object");
+    expect(labels).toContain("entering");
   });
 
   it("arrow keys walk the visible items; ArrowLeft collapses", async () => {

@@ -5,7 +5,16 @@
 import type { RayNode, RayTree, Vec3 } from "../core/types";
 import type { InspectHost, InspectState } from "./host";
 import { showRayDetails, termsLine } from "./rayDetails";
-import { colour, type FlatNode, findNode, num, summary } from "./treeText";
+import {
+  castCounts,
+  colour,
+  type FlatNode,
+  findNode,
+  num,
+  numAgainst,
+  objectName,
+  summary,
+} from "./treeText";
 
 export interface TreePanelElements {
   /** The scrolling panel (only it scrolls to reveal a row, never the page). */
@@ -33,14 +42,14 @@ function swatch(c: Vec3): HTMLElement {
 export function numsLine(n: RayNode): string {
   const parts: string[] = [`depth ${n.depth}`, `weight ${colour(n.weight)}`];
   if (n.hit) {
-    parts.push(`t ${num(n.hit.t, 4)}`, `object #${n.hit.object} ${n.hit.object_type}`);
+    parts.push(`t ${num(n.hit.t, 4)}`, objectName(n.hit));
     parts.push(n.hit.entering ? "entering" : "leaving");
     parts.push(`n ${num(n.hit.n_in, 3)} → ${num(n.hit.n_out, 3)}`);
     const rf = n.hit.refraction;
     if (rf) {
       parts.push(
         rf.tir
-          ? `θin ${num(rf.theta_in_deg, 3)}°, θout — (TIR: sin²θout ${num(rf.sin2_out, 3)} > 1)`
+          ? `θin ${num(rf.theta_in_deg, 3)}°, θout — (TIR: sin²θout ${numAgainst(rf.sin2_out, 1, 3)} > 1)`
           : `θin ${num(rf.theta_in_deg, 3)}° → θout ${num(rf.theta_out_deg, 3)}°`,
       );
     }
@@ -52,11 +61,17 @@ export function numsLine(n: RayNode): string {
   return parts.join(" · ");
 }
 
-/** The header line above a tree: pixel, 8-bit colour, ray count and the settings it was traced with. */
-export function treeHeader(t: RayTree, rays: number): string {
+/**
+ * The header line above a tree: pixel, 8-bit colour, the rays cast and the nodes recorded for rays
+ * that were not (a light behind the surface, a pruned child: a node, but no ray), and the settings
+ * it was traced with.
+ */
+export function treeHeader(t: RayTree, flat: readonly FlatNode[]): string {
   const p = t.pixel;
   const s = t.settings;
-  return `Pixel ${p[0]},${p[1]} → rgb8 (${t.rgb8.join(", ")}) · ${rays} ray${rays === 1 ? "" : "s"} · max_depth ${s.max_depth}, min_contribution ${num(s.min_contribution, 3)}, ε ${num(s.epsilon, 3)} (${s.offset})`;
+  const { cast, notCast } = castCounts(flat);
+  const rays = `${cast} ray${cast === 1 ? "" : "s"} cast${notCast ? ` + ${notCast} not cast` : ""}`;
+  return `Pixel ${p[0]},${p[1]} → rgb8 (${t.rgb8.join(", ")}) · ${rays} · max_depth ${s.max_depth}, min_contribution ${num(s.min_contribution, 3)}, ε ${num(s.epsilon, 3)} (${s.offset})`;
 }
 
 export class TreePanel {
@@ -93,7 +108,14 @@ export class TreePanel {
 
   private showStatus(st: Readonly<InspectState>): void {
     const { status } = this.e;
-    status.textContent = st.tree ? treeHeader(st.tree, st.flat.length) : st.treeStatus;
+    status.textContent = st.tree ? treeHeader(st.tree, st.flat) : st.treeStatus;
+    if (st.tree) {
+      const c = castCounts(st.flat);
+      status.dataset.cast = String(c.cast);
+      status.dataset.notCast = String(c.notCast);
+      status.title =
+        "not cast: nodes the tracer records for rays it decided not to cast — a light behind the surface, a child pruned by max_depth, min_contribution or total internal reflection";
+    } else status.removeAttribute("title");
     status.hidden = status.textContent === "";
   }
 

@@ -1,6 +1,7 @@
 // Reading a ray tree for display: depth-first flattening, node ids, and the words and numbers shown.
 // Nothing here computes optics: every value comes from the core's JSON.
-import type { PruneReason, RayNode, RenderSettings, Vec3 } from "../core/types";
+import type { Hit, PruneReason, RayNode, RenderSettings, Vec3 } from "../core/types";
+import { dot } from "../lib/vec";
 
 export interface FlatNode {
   /** Path of child indices from the root, e.g. "0", "0.3", "0.3.1". */
@@ -59,13 +60,68 @@ export function num(v: number | null | undefined, digits = 4): string {
   return String(Number(v.toPrecision(digits)));
 }
 
+/**
+ * `v` printed with enough digits (at least `digits`) that the printed number compares with `bound`
+ * as `v` itself does: a sin²θout of 1.00037 prints "1.0004 > 1", never "1 > 1".
+ */
+export function numAgainst(v: number | null | undefined, bound: number, digits = 4): string {
+  if (v === null || v === undefined || Number.isNaN(v)) return "—";
+  const want = Math.sign(v - bound);
+  for (let d = digits; d <= 17; d++) {
+    const s = num(v, d);
+    if (Math.sign(Number(s) - bound) === want) return s;
+  }
+  return String(v);
+}
+
+/**
+ * Amounts of light below this print as ≈0: a millionth is far below one 8-bit level (1/255 ≈ 0.004),
+ * and a Phong power of a small R·V (0.4^120 ≈ 1e-48) would otherwise print as a number that reads
+ * like a contribution.
+ */
+export const TINY_AMOUNT = 1e-6;
+export const TINY_NOTE = "amounts below 10⁻⁶ print as ≈0: a thousandth of one 8-bit level (1/255 ≈ 0.004)";
+
+/** An amount of light (a term, a colour channel): `num`, or ≈0 when it is below TINY_AMOUNT. */
+export function amount(v: number | null | undefined, digits = 4): string {
+  if (typeof v === "number" && v !== 0 && Math.abs(v) < TINY_AMOUNT) return "≈0";
+  return num(v, digits);
+}
+
+/** Whether a colour has a channel printed as ≈0 (so the note saying why can be shown once). */
+export const hasTiny = (v: Vec3 | null | undefined): boolean =>
+  !!v?.some((x) => x !== 0 && Math.abs(x) < TINY_AMOUNT);
+
 export const vec = (v: Vec3 | null | undefined, digits = 3): string =>
   v ? `(${v.map((x) => num(x, digits)).join(", ")})` : "—";
 
 /** Whether all three channels are (numerically) equal, so one number says it. */
 const grey = (v: Vec3) => Math.abs(v[0] - v[1]) < 1e-9 && Math.abs(v[1] - v[2]) < 1e-9;
 export const colour = (v: Vec3 | null | undefined, digits = 3): string =>
-  v ? (grey(v) ? num(v[0], digits) : vec(v, digits)) : "—";
+  v ? (grey(v) ? amount(v[0], digits) : `(${v.map((x) => amount(x, digits)).join(", ")})`) : "—";
+
+/** An object as every mention of it reads: its material, its type and its index, "clay sphere #0". */
+export const objectName = (h: Pick<Hit, "material" | "object_type" | "object"> | null | undefined): string =>
+  h ? `${h.material} ${h.object_type} #${h.object}` : "?";
+
+/**
+ * d·N_front at a node's hit, the test that decides `entering` (entering = d·N_front < 0): the tree
+ * reports N already turned toward the ray's start (d·N ≤ 0) and `entering`, so N_front is N when
+ * entering and −N when leaving, and d·N_front is ±d·N. A dot product of two reported vectors.
+ */
+export function frontDot(n: RayNode): { dN: number; dNFront: number; nFront: Vec3 } | null {
+  const h = n.hit;
+  if (!h || !n.direction) return null;
+  const dN = dot(n.direction, h.normal);
+  const nFront: Vec3 = h.entering ? h.normal : [-h.normal[0], -h.normal[1], -h.normal[2]];
+  return { dN, dNFront: h.entering ? dN : -dN, nFront };
+}
+
+/** The rays of a tree that were cast, and the nodes recorded for rays that were not (pruned). */
+export function castCounts(flat: readonly FlatNode[]): { cast: number; notCast: number } {
+  const notCast = flat.filter((f) => f.node.pruned !== null).length;
+  return { cast: flat.length - notCast, notCast };
+}
 
 /** The stub label of a pruned branch, e.g. "pruned: weight 0.003 < 0.004". */
 export function prunedLabel(node: RayNode, settings: RenderSettings | null): string {
@@ -83,7 +139,9 @@ export function prunedText(
     case "max_depth":
       return settings ? `max depth (${settings.max_depth})` : "max depth";
     case "min_contribution":
-      return `pruned: weight ${num(maxComponent(node.weight), 2)} < ${settings ? num(settings.min_contribution, 3) : "min_contribution"}`;
+      return settings
+        ? `pruned: weight ${numAgainst(maxComponent(node.weight), settings.min_contribution, 2)} < ${num(settings.min_contribution, 3)}`
+        : `pruned: weight ${num(maxComponent(node.weight), 2)} < min_contribution`;
     case "total_internal_reflection":
       return "total internal reflection";
     case "light_behind_surface":
@@ -104,10 +162,77 @@ export function summary(node: RayNode, settings: RenderSettings | null): string 
   if (node.kind === "shadow") {
     const to = `to light ${node.light ?? "?"}`;
     if (node.blocked)
-      return `${to}: blocked by object ${node.hit?.object ?? "?"}${node.hit ? ` at t=${num(node.hit.t, 3)}` : ""}`;
+      return `${to}: blocked by ${objectName(node.hit)}${node.hit ? ` at t=${num(node.hit.t, 3)}` : ""}`;
     return `${to}: lit`;
   }
   if (!node.hit) return "miss → background";
   const h = node.hit;
-  return `hits ${h.material} ${h.object_type} #${h.object} at t=${num(h.t, 4)}, ${h.entering ? "entering" : "leaving"}`;
+  return `hits ${objectName(h)} at t=${num(h.t, 4)}, ${h.entering ? "entering" : "leaving"}`;
 }
+
+/**
+ * The names the page shows for the fields of the tree, each with what it means: the selected ray's
+ * details (rayDetails.ts) label every row with one of these names (the tree JSON's own, as the CLI
+ * prints and docs/ray-tree.md documents them), so a lesson text may write any of them in code font
+ * and the student finds it on the page. The lesson checks (e2e/lessons.spec.ts) hold the lesson
+ * texts to this list.
+ */
+export const FIELDS = {
+  kind: "the ray's kind: primary, reflected, transmitted or shadow",
+  depth: "tree depth: the primary ray is 0, a reflected or transmitted child one more than its parent",
+  origin: "where the ray starts: the eye, or the offset surface point",
+  direction: "the ray's unit direction d",
+  weight: "the product of the coefficients along the ray's path",
+  surface_point: "the point P the ray leaves, before the offset",
+  offset: "origin − surface_point: the ray's start moved off the surface",
+  offset_length: "|offset|, the length of the offset",
+  offset_method: "robust, fixed or none",
+  light: "the shadow ray's light (its index in the scene's lights)",
+  light_distance: "from the shadow ray's origin to its light: only hits before it block",
+  blocked: "an object lies between the point and the light",
+  hit: "the closest intersection, null when the ray hits nothing",
+  "hit.object": "the object hit: material, type and index in the scene's objects",
+  "hit.triangle": "the triangle's index within a mesh or box",
+  "hit.t": "the distance along the ray to the hit",
+  "hit.point": "the hit point P",
+  "hit.normal": "the unit normal N, turned toward the ray's start",
+  entering: "the ray crosses the surface from its front side: d·N_front < 0",
+  n_in: "the index of refraction on the ray's side",
+  n_out: "the index of refraction on the far side",
+  self_hit: "the ray found the very surface it left (an offset too small)",
+  "hit.refraction": "Snell's law at this hit (the material transmits)",
+  beta: "β = n_in/n_out",
+  cos_in: "cos θin = −d·N",
+  theta_in_deg: "θin, the angle between the incoming ray and the normal, in degrees",
+  sin2_out: "sin²θout = β²(1 − cos²θin); above 1: total internal reflection",
+  theta_out_deg: "θout, the transmitted ray's angle to −N, in degrees",
+  tir: "total internal reflection: there is no transmitted ray",
+  terms: "the amounts that add up to the ray's colour",
+  emission: "the term I_e",
+  ambient: "the term k_a I_a",
+  diffuse: "the lit lights' k_d I_i (N·L_i)",
+  specular: "the lit lights' k_s I_i max(0, R_i·V)^n",
+  reflected: "k_s times the reflected child's colour",
+  transmitted: "k_t times the transmitted child's colour",
+  color: "what the ray returns, before its parent scales it",
+  pruned: "why the ray was not cast",
+  pixel: "the pixel the tree is for",
+  rgb8: "the rendered pixel: color clamped, ×255, rounded",
+} as const;
+
+export type FieldName = keyof typeof FIELDS;
+
+/** Values of those fields the page prints as the tree writes them (a `pruned` reason, a kind). */
+export const FIELD_VALUES: readonly string[] = [
+  "primary",
+  "reflected",
+  "transmitted",
+  "shadow",
+  "max_depth",
+  "min_contribution",
+  "total_internal_reflection",
+  "light_behind_surface",
+  "true",
+  "false",
+  "null",
+];
