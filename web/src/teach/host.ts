@@ -14,6 +14,8 @@ export interface TeachState {
   /** A preset scene of a lab is open: its title and summary replace the lesson's. */
   preset: { title: string; summary: string } | null;
   tree: RayTree | null;
+  /** The scene text in use (the stepper reads its materials' coefficients). */
+  sceneJson: string;
 }
 
 export interface TeachHost {

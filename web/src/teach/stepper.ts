@@ -8,6 +8,7 @@ import "katex/dist/katex.min.css";
 import "./teach.css";
 import type { RayTree } from "../core/types";
 import { colour } from "../inspect/treeText";
+import type { SceneCoefficients } from "./materials";
 import {
   clampStep,
   deriveSteps,
@@ -132,7 +133,12 @@ export class Stepper {
       const left = el("div", { class: "step-main" });
       const sh = el("h5");
       sh.textContent = "Call stack (innermost first)";
-      left.append(this.textEl, this.phaseEl, sh, this.stackEl);
+      const legend = el(
+        "p",
+        { class: "stack-legend muted" },
+        "getColor's second argument is rDepth, the depth that remains (it counts down from max_depth); a ray's tree depth counts up from the primary ray's 0: rDepth = max_depth − depth.",
+      );
+      left.append(this.textEl, this.phaseEl, sh, legend, this.stackEl);
       const right = el("div", { class: "step-side" });
       const ch = el("h5");
       ch.textContent = "getColor (the line executing is marked)";
@@ -171,10 +177,17 @@ export class Stepper {
     this.render();
   }
 
-  /** A new tree (or none). `step` (e.g. from the URL) starts the stepper there; null leaves it off. */
-  setTree(tree: RayTree | null, step: number | null = this.k === null ? null : 0): void {
+  /**
+   * A new tree (or none). `step` (e.g. from the URL) starts the stepper there; null leaves it off.
+   * `coefficients`: the scene file's materials, for the shading steps' k_d, k_s, k_t and n.
+   */
+  setTree(
+    tree: RayTree | null,
+    step: number | null = this.k === null ? null : 0,
+    coefficients: SceneCoefficients | null = null,
+  ): void {
     this.tree = tree;
-    this.script = tree ? deriveSteps(tree) : null;
+    this.script = tree ? deriveSteps(tree, coefficients) : null;
     this.k = this.script && step !== null ? clampStep(this.script, step) : null;
     this.update(false);
   }
@@ -361,9 +374,9 @@ export class Stepper {
       li.dataset.nodeId = f.nodeId;
       const code = el("code");
       const ray = f.kind === "primary" ? "R" : f.kind === "reflected" ? "R'" : "T'";
-      code.textContent = `getColor(${ray}, ${f.rDepth}, ${colour(f.weight, 3)})`;
+      code.textContent = `getColor(${ray}, rDepth ${f.rDepth}, w ${colour(f.weight, 3)})`;
       const meta = el("span", { class: `muted kind-${f.kind}` });
-      meta.textContent = ` ${f.kind} · depth ${f.depth} · weight ${colour(f.weight, 4)}`;
+      meta.textContent = ` ${f.kind} ray · tree depth ${f.depth} · rDepth ${f.rDepth} remaining = max_depth ${f.rDepth + f.depth} − ${f.depth}`;
       li.append(code, meta);
       this.stackEl.append(li);
     }

@@ -3,6 +3,7 @@ import { describe, expect, it } from "vitest";
 import type { RayTree } from "../core/types";
 import { flatten } from "../inspect/treeText";
 import tirTree from "./fixtures/tir-tree.json";
+import { sceneCoefficients } from "./materials";
 import {
   clampStep,
   deriveSteps,
@@ -12,6 +13,7 @@ import {
   pendingAt,
   stepOut,
   stepOver,
+  texAgainst,
   texNum,
 } from "./steps";
 
@@ -98,6 +100,87 @@ describe("deriveSteps", () => {
       expect(back).toMatchObject({ kind: "accumulate", nodeId: s.nodeId });
       expect(back?.frames.length).toBe(s.frames.length);
     });
+  });
+});
+
+describe("what the steps show", () => {
+  const scene = readFileSync(
+    new URL("../../../lessons/total-internal-reflection/scene.json", import.meta.url),
+    "utf8",
+  );
+  const coefficients = sceneCoefficients(scene);
+  const { steps } = deriveSteps(tree, coefficients);
+  const flat = flatten(tree);
+  const byId = new Map(flat.map((f) => [f.id, f.node]));
+  const dot = (a: number[], b: number[]) => a.reduce((s, x, i) => s + x * (b[i] ?? 0), 0);
+
+  it("the normal step shows the sign of d·N_front, which decides entering, then the flip of N", () => {
+    const normals = steps.filter((s) => s.kind === "normal");
+    expect(normals.some((s) => s.tex.includes("\\text{entering} = \\text{true}"))).toBe(true);
+    expect(normals.some((s) => s.tex.includes("\\text{entering} = \\text{false}"))).toBe(true);
+    for (const s of normals) {
+      const n = byId.get(s.nodeId);
+      if (!n?.hit || !n.direction) throw new Error("a normal step without a hit");
+      const dN = dot(n.direction, n.hit.normal);
+      // d·N ≤ 0 (N faces the ray's start); d·N_front is −d·N when leaving
+      expect(dN).toBeLessThanOrEqual(0);
+      const front = n.hit.entering ? dN : -dN;
+      expect(s.tex).toContain(
+        `\\mathbf d\\cdot\\mathbf N_{front} = ${texNum(front, 4)} ${n.hit.entering ? "<" : ">"} 0`,
+      );
+      if (!n.hit.entering) expect(s.tex).toContain("\\mathbf N = -\\mathbf N_{front}");
+      expect(s.text).toMatch(n.hit.entering ? /d·N_front = -[\d.]+ < 0/ : /d·N_front = [\d.]+ > 0/);
+    }
+  });
+
+  it("diffuse and specular show k_d, k_s, n, and N·L and R·V per lit light from the reported vectors", () => {
+    const diffuse = steps.find((s) => s.kind === "diffuse" && s.nodeId === "0.1");
+    const specular = steps.find((s) => s.kind === "specular" && s.nodeId === "0.1");
+    const n = byId.get("0.1");
+    const lit = n?.children.find((c) => c.kind === "shadow" && !c.pruned && !c.blocked);
+    if (!n?.hit || !n.direction || !lit?.direction || !n.terms) throw new Error("fixture: no lit hit at 0.1");
+    const mat = coefficients?.materials[n.hit.material];
+    expect(diffuse?.tex).toContain(`k_d = ${texNum(mat?.diffuse[0])}`);
+    expect(diffuse?.tex).toContain(
+      `\\mathbf N\\cdot\\mathbf L_{${lit.light}} = ${texNum(dot(n.hit.normal, lit.direction), 3)}`,
+    );
+    expect(specular?.tex).toContain(`n = ${texNum(mat?.shininess)}`);
+    const nv = -dot(n.hit.normal, n.direction);
+    const rv = 2 * dot(n.hit.normal, lit.direction) * nv + dot(lit.direction, n.direction);
+    expect(specular?.tex).toContain(`= ${texNum(rv, 4)}`);
+  });
+
+  it("the coefficients of a recursive call and its accumulation are numbers, not symbols alone", () => {
+    const call = steps.find((s) => s.kind === "call" && s.nodeId === "0.1");
+    expect(call?.tex).toMatch(/w\\cdot k_s = 1\\cdot 0\.\d+ = /);
+    const acc = steps.find((s) => s.kind === "accumulate" && s.nodeId === "0.1");
+    expect(acc?.tex).toMatch(/k_s\\cdot\\text\{getColor\}\(R'_\{1\}\) = 0\.\d+\\cdot /);
+  });
+
+  it("names remaining depth and tree depth apart", () => {
+    const call = steps.find((s) => s.kind === "call" && s.frames.length === 1);
+    expect(call?.title).toMatch(/rDepth − 1 = \d+/);
+    expect(call?.text).toMatch(/tree depth 1\) with the remaining depth rDepth \d+/);
+  });
+
+  it("no step prints a colour equal to itself as its own sum", () => {
+    for (const s of steps.filter((x) => x.kind === "return")) {
+      const m = /= (.*) = (.*?)(\\;|$)/.exec(s.tex.split("k_t I_{T'} = ")[1] ?? "");
+      if (m) expect(m[1]).not.toBe(m[2]);
+    }
+  });
+
+  it("prints the digits a comparison needs, and tiny amounts as ≈0", () => {
+    expect(texAgainst(1.00037, 1)).toBe("1.0004");
+    expect(texAgainst(1.0000001, 1)).toBe("1.0000001");
+    expect(texAgainst(0.04999, 0.05, 2)).toBe("0.04999");
+    const tiny: RayTree = {
+      ...tree,
+      terms: tree.terms ? { ...tree.terms, specular: [9.99e-42, 9.99e-42, 9.99e-42] } : null,
+    };
+    const sp = deriveSteps(tiny).steps.find((s) => s.kind === "specular" && s.nodeId === "0");
+    expect(sp?.tex).toContain("I_{specular} = {\\approx}0");
+    expect(sp?.text).toContain("below 10⁻⁶");
   });
 });
 

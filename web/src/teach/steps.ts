@@ -2,17 +2,34 @@
 // order the recursion (wasm-core/src/tracer.rs, docs/ray-tree.md) evaluates it. Derived only from the
 // tree JSON the core returns: the tree's depth-first order is the evaluation order (shadow children
 // first, then the reflected child, then the transmitted child). Nothing here traces or does optics;
-// every number shown is a field of the tree (the only arithmetic is rDepth = max_depth − depth).
+// every number shown is a field of the tree, a coefficient of the scene file (materials.ts), or one
+// of two kinds of arithmetic on them: rDepth = max_depth − depth, and dot products of the unit
+// vectors the tree reports (d·N_front, N·L_i, R_i·V), which the lecture's tests and terms read.
 
 import type { RayNode, RayTree, RenderSettings, Vec3 } from "../core/types";
-import { type FlatNode, flatten, maxComponent, num } from "../inspect/treeText";
+import {
+  amount,
+  colour,
+  type FlatNode,
+  flatten,
+  frontDot,
+  hasTiny,
+  maxComponent,
+  num,
+  numAgainst,
+  objectName,
+  TINY_AMOUNT,
+  TINY_NOTE,
+} from "../inspect/treeText";
+import { dot } from "../lib/vec";
+import type { SceneCoefficients } from "./materials";
 
 /** The pseudo-code of getColor shown beside the stepper; `line` in a step is an index into it (1-based). */
 export const PSEUDO_CODE: readonly string[] = [
   "getColor(R, rDepth, w):",
   "  hit ← closest intersection of R",
   "  if no hit: return background",
-  "  N ← normal toward R's start; entering ← d·N_out < 0",
+  "  entering ← d·N_front < 0; N ← ±N_front, toward R's start",
   "  color ← emission + ambient",
   "  for each light i:",
   "    if N·L_i ≤ 0: continue       # light behind",
@@ -93,9 +110,9 @@ const PHASE_OF: Record<StepKind, Phase> = {
 export interface Frame {
   nodeId: string;
   kind: RayNode["kind"];
-  /** Tree depth (primary 0). */
+  /** Tree depth (primary 0), counting up from the primary ray. */
   depth: number;
-  /** The lecture's remaining depth, max_depth − depth. */
+  /** The lecture's remaining depth, getColor's second argument, counting down: max_depth − depth. */
   rDepth: number;
   weight: Vec3;
 }
@@ -129,29 +146,41 @@ export interface StepScript {
 
 const grey = (v: Vec3) => Math.abs(v[0] - v[1]) < 1e-9 && Math.abs(v[1] - v[2]) < 1e-9;
 
-/** A number for TeX: `num` with the exponent written as ×10^{…}. */
-export function texNum(v: number | null | undefined, digits = 4): string {
-  const s = num(v, digits);
+/** A printed number for TeX: the exponent written as ×10^{…}, ≈0 as \approx 0. */
+function texOf(s: string): string {
   if (s === "—") return "\\text{—}";
+  if (s === "≈0") return "{\\approx}0";
   const m = /^(-?[\d.]+)e([+-]?)(\d+)$/.exec(s);
   if (!m) return s;
   return `${m[1]}\\times10^{${m[2] === "-" ? "-" : ""}${m[3]}}`;
 }
 
-/** A colour (or weight) for TeX: one number when the channels agree, else (r, g, b). */
+/** A number for TeX: `num` with the exponent written as ×10^{…}. */
+export function texNum(v: number | null | undefined, digits = 4): string {
+  return texOf(num(v, digits));
+}
+
+/** A number for TeX with the digits its comparison with `bound` needs (numAgainst). */
+export const texAgainst = (v: number | null | undefined, bound: number, digits = 4): string =>
+  texOf(numAgainst(v, bound, digits));
+
+/** A colour (or weight) for TeX: one number when the channels agree, else (r, g, b); ≈0 below 10⁻⁶. */
 export function texColour(v: Vec3 | null | undefined, digits = 4): string {
   if (!v) return "\\text{—}";
-  if (grey(v)) return texNum(v[0], digits);
-  return `(${v.map((x) => texNum(x, digits)).join(",\\ ")})`;
+  if (grey(v)) return texOf(amount(v[0], digits));
+  return `(${v.map((x) => texOf(amount(x, digits))).join(",\\ ")})`;
 }
 
 export const texVec = (v: Vec3 | null | undefined, digits = 4): string =>
   v ? `(${v.map((x) => texNum(x, digits)).join(",\\ ")})` : "\\text{—}";
 
-const plainColour = (v: Vec3 | null | undefined, digits = 4): string =>
-  v ? (grey(v) ? num(v[0], digits) : `(${v.map((x) => num(x, digits)).join(", ")})`) : "—";
+const plainColour = (v: Vec3 | null | undefined, digits = 4): string => colour(v, digits);
 
 const isZero = (v: Vec3) => v[0] === 0 && v[1] === 0 && v[2] === 0;
+const allTiny = (v: Vec3) => v.every((x) => Math.abs(x) < TINY_AMOUNT);
+
+/** Text inside \text{…}: TeX's special characters escaped. */
+const texText = (s: string): string => s.replace(/[#$%&_{}]/g, (c) => `\\${c}`);
 
 const rayName = (n: RayNode, id: string): string => {
   if (n.kind === "primary") return "R";
@@ -159,10 +188,15 @@ const rayName = (n: RayNode, id: string): string => {
   return n.kind === "reflected" ? `R'_{${sub}}` : n.kind === "transmitted" ? `T'_{${sub}}` : "S";
 };
 
+const lightOf = (s: RayNode): string => String(s.light ?? "?");
+
 // ---------------------------------------------------------------------------------------------- derivation
 
-/** Derives the step list of a tree. */
-export function deriveSteps(tree: RayTree): StepScript {
+/**
+ * Derives the step list of a tree. `coefficients` (the scene file's materials, materials.ts) give
+ * the shading steps their k_d, k_s, k_t and n; without them the steps name the symbols only.
+ */
+export function deriveSteps(tree: RayTree, coefficients: SceneCoefficients | null = null): StepScript {
   const flat = flatten(tree);
   const idOf = new Map<RayNode, string>(flat.map((f) => [f.node, f.id]));
   const settings: RenderSettings = tree.settings;
@@ -181,7 +215,7 @@ export function deriveSteps(tree: RayTree): StepScript {
     weight: n.weight,
   });
 
-  const selfHit = (n: RayNode): boolean => !!(n.hit as { self_hit?: boolean } | null)?.self_hit;
+  const selfHit = (n: RayNode): boolean => !!n.hit?.self_hit;
   const visit = (n: RayNode, id: string): void => {
     stack.push(frameOf(n, id));
     const R = rayName(n, id);
@@ -204,7 +238,7 @@ export function deriveSteps(tree: RayTree): StepScript {
         line: 2,
         title: `Cast the ${n.kind} ray from the offset origin`,
         tex: `${R}(t) = \\mathbf O + t\\,\\mathbf d,\\quad \\mathbf O = \\mathbf P + \\boldsymbol\\delta,\\quad \\lVert\\boldsymbol\\delta\\rVert = ${texNum(n.offset_length, 3)}\\ (\\text{${method}}),\\quad \\mathbf d = ${texVec(n.direction)}`,
-        text: `The ${n.kind} ray starts at the surface point moved by the ε offset (${method}, length ${num(n.offset_length, 3)}) so it does not find P again; direction ${plainVec(n.direction)}.`,
+        text: `The ${n.kind} ray starts at the surface point moved by the ε offset (${method}, offset_length ${num(n.offset_length, 3)}) so it does not find P again; direction ${plainVec(n.direction)}.`,
       });
     }
     const h = n.hit;
@@ -220,23 +254,40 @@ export function deriveSteps(tree: RayTree): StepScript {
       stack.pop();
       return;
     }
+    const name = objectName(h);
     push({
       kind: "hit",
       nodeId: id,
       line: 2,
-      title: `Closest hit: ${h.material} ${h.object_type} #${h.object}`,
-      tex: `t_{\\min} = ${texNum(h.t, 5)},\\quad \\mathbf P = \\mathbf O + t_{\\min}\\mathbf d = ${texVec(h.point)}\\quad(\\text{object } ${h.object},\\ \\text{${h.object_type}}${h.triangle !== null ? `,\\ \\text{triangle } ${h.triangle}` : ""})`,
-      text: `Of all intersections the closest is object #${h.object} (${h.object_type}, material ${h.material}) at t = ${num(h.t, 5)}.`,
+      title: `Closest hit: ${name}`,
+      tex: `t_{\\min} = ${texNum(h.t, 5)},\\quad \\mathbf P = \\mathbf O + t_{\\min}\\mathbf d = ${texVec(h.point)}\\quad(\\text{${texText(name)}}${h.triangle !== null ? `,\\ \\text{triangle } ${h.triangle}` : ""})`,
+      text: `Of all intersections the closest is ${name}${h.triangle !== null ? ` (triangle ${h.triangle})` : ""} at t = ${num(h.t, 5)}.`,
     });
+    // The lecture's rule at the hit: the sign of d·N_front decides entering, then N is turned
+    // toward the ray's start (flipped when leaving). Both from the reported d, N and entering.
+    const f = frontDot(n);
+    const dNF = f ? texNum(f.dNFront, 4) : "\\text{—}";
+    const sign = h.entering ? "< 0" : f && f.dNFront === 0 ? "= 0" : "> 0";
+    const side = h.entering
+      ? `n_{in} = ${texNum(h.n_in)},\\ n_{out} = ${texNum(h.n_out)}\\ (\\text{entering: } 1 \\to \\text{ior})`
+      : `n_{in} = ${texNum(h.n_in)},\\ n_{out} = ${texNum(h.n_out)}\\ (\\text{leaving: ior} \\to 1)`;
     push({
       kind: "normal",
       nodeId: id,
       line: 4,
-      title: `Normal toward the ray's start; ${h.entering ? "entering" : "leaving"}`,
-      tex: `\\mathbf N = ${texVec(h.normal)},\\ \\mathbf N\\cdot\\mathbf d \\le 0;\\quad \\text{entering} = ${h.entering ? "\\text{true}" : "\\text{false}"},\\quad n_{in} = ${texNum(h.n_in)},\\ n_{out} = ${texNum(h.n_out)}`,
-      text: `The normal is turned toward the ray's start; the ray is ${h.entering ? "entering" : "leaving"} the object, so n_in = ${num(h.n_in)} and n_out = ${num(h.n_out)}.`,
+      title: h.entering
+        ? "Entering: d·N_front < 0, so N = N_front already faces the ray's start"
+        : "Leaving: d·N_front > 0, so N = −N_front is turned toward the ray's start",
+      tex: h.entering
+        ? `\\mathbf d\\cdot\\mathbf N_{front} = ${dNF} ${sign} \\;\\Rightarrow\\; \\text{entering} = \\text{true};\\quad \\mathbf N = \\mathbf N_{front} = ${texVec(h.normal)};\\quad ${side}`
+        : `\\mathbf d\\cdot\\mathbf N_{front} = ${dNF} ${sign} \\;\\Rightarrow\\; \\text{entering} = \\text{false};\\quad \\mathbf N = -\\mathbf N_{front} = ${texVec(h.normal)},\\ \\mathbf N\\cdot\\mathbf d = ${texNum(f?.dN, 4)} \\le 0;\\quad ${side}`,
+      text: h.entering
+        ? `d·N_front = ${f ? num(f.dNFront, 4) : "—"} < 0: the ray meets the surface's front side, so it is entering and N_front already faces the ray's start (N = N_front); n_in = ${num(h.n_in)}, n_out = ${num(h.n_out)}.`
+        : `d·N_front = ${f ? num(f.dNFront, 4) : "—"} ${f && f.dNFront === 0 ? "is not < 0" : "> 0"}: the ray meets the surface from behind its front, so it is leaving, and N is flipped to −N_front to face the ray's start (N·d = ${f ? num(f.dN, 4) : "—"} ≤ 0); n_in = ${num(h.n_in)}, n_out = ${num(h.n_out)}.`,
     });
     const t = n.terms;
+    const mat = coefficients?.materials[h.material] ?? null;
+    const coef = (tex: string, v: Vec3 | undefined) => (v ? `${tex} = ${texColour(v)}` : tex);
     if (t) {
       push({
         kind: "emission",
@@ -251,61 +302,95 @@ export function deriveSteps(tree: RayTree): StepScript {
         nodeId: id,
         line: 5,
         title: "Local term: ambient",
-        tex: `I_{ambient} = k_a\\,I_a = ${texColour(t.ambient)}`,
-        text: `Ambient: k_a·I_a = ${plainColour(t.ambient)}.`,
+        tex: mat
+          ? `I_{ambient} = k_a\\,I_a,\\quad k_a = ${texColour(mat.ambient)},\\ I_a = ${texColour(coefficients?.ambient)} \\;\\Rightarrow\\; I_{ambient} = ${texColour(t.ambient)}`
+          : `I_{ambient} = k_a\\,I_a = ${texColour(t.ambient)}`,
+        text: mat
+          ? `Ambient: k_a = ${plainColour(mat.ambient)} (material ${h.material}) times the scene's I_a = ${plainColour(coefficients?.ambient)}: ${plainColour(t.ambient)}.`
+          : `Ambient: k_a·I_a = ${plainColour(t.ambient)}.`,
       });
     }
     const shadows = n.children.filter((c) => c.kind === "shadow");
+    // N·L_i from the reported normal and the shadow ray's direction (toward light i).
+    const nl = (s: RayNode): number | null => (s.direction ? dot(h.normal, s.direction) : null);
     for (const s of shadows) {
       const sid = idOf.get(s) ?? "";
-      const L = `\\mathbf L_{${s.light ?? "?"}}`;
+      const i = lightOf(s);
+      const L = `\\mathbf L_{${i}}`;
       if (s.pruned === "light_behind_surface") {
         push({
           kind: "light-behind",
           nodeId: sid,
           line: 7,
-          title: `Light ${s.light ?? "?"} is behind the surface`,
-          tex: `\\mathbf N\\cdot${L} \\le 0 \\;\\Rightarrow\\; \\text{no shadow ray, light ${s.light ?? "?"} adds } 0`,
-          text: `Light ${s.light ?? "?"} is behind the surface (N·L ≤ 0): no shadow ray is cast and it adds nothing.`,
+          title: `Light ${i} is behind the surface`,
+          tex: `\\mathbf N\\cdot${L} = ${texAgainst(nl(s), 0, 3)} \\le 0 \\;\\Rightarrow\\; \\text{no shadow ray, light ${i} adds } 0`,
+          text: `Light ${i} is behind the surface (N·L = ${numAgainst(nl(s), 0, 3)} ≤ 0): no shadow ray is cast and it adds nothing.`,
         });
         continue;
       }
       if (s.blocked) {
+        const by = objectName(s.hit);
         push({
           kind: "shadow",
           nodeId: sid,
           line: 8,
-          title: `Shadow ray to light ${s.light ?? "?"}: blocked`,
-          tex: `t_{blocker} = ${texNum(s.hit?.t, 4)} < d_{light} = ${texNum(s.light_distance, 4)} \\;\\Rightarrow\\; \\text{blocked by object } ${s.hit?.object ?? "?"}${selfHit(s) ? "\\ (\\text{self-hit: shadow acne})" : ""},\\ I_{${s.light ?? "?"}} \\to 0`,
-          text: `The shadow ray toward light ${s.light ?? "?"} (distance ${num(s.light_distance, 4)}) is blocked by object #${s.hit?.object ?? "?"} at t = ${num(s.hit?.t, 4)}${selfHit(s) ? " — the surface it left (shadow acne)" : ""}: that light's diffuse and specular terms are not added.`,
+          title: `Shadow ray to light ${i}: blocked by ${by}`,
+          tex: `t_{blocker} = ${texAgainst(s.hit?.t, s.light_distance ?? 0, 4)} < d_{light} = ${texNum(s.light_distance, 4)} \\;\\Rightarrow\\; \\text{blocked by ${texText(by)}}${selfHit(s) ? "\\ (\\text{self-hit: shadow acne})" : ""},\\ I_{${i}} \\to 0`,
+          text: `The shadow ray toward light ${i} (light_distance ${num(s.light_distance, 4)}) is blocked by ${by} at t = ${num(s.hit?.t, 4)}${selfHit(s) ? " — the surface it left (shadow acne)" : ""}: that light's diffuse and specular terms are not added.`,
         });
       } else {
         push({
           kind: "shadow",
           nodeId: sid,
           line: 8,
-          title: `Shadow ray to light ${s.light ?? "?"}: lit`,
-          tex: `\\text{no hit with } t < d_{light} = ${texNum(s.light_distance, 4)} \\;\\Rightarrow\\; I_{${s.light ?? "?"}} = ${texColour(s.color)}\\ \\text{arrives}`,
-          text: `The shadow ray reaches light ${s.light ?? "?"} (distance ${num(s.light_distance, 4)}): its light ${plainColour(s.color)} arrives, so its diffuse and specular terms count.`,
+          title: `Shadow ray to light ${i}: lit`,
+          tex: `\\text{no hit with } t < d_{light} = ${texNum(s.light_distance, 4)} \\;\\Rightarrow\\; I_{${i}} = ${texColour(s.color)}\\ \\text{arrives}`,
+          text: `The shadow ray reaches light ${i} (light_distance ${num(s.light_distance, 4)}): its light ${plainColour(s.color)} arrives, so its diffuse and specular terms count.`,
         });
       }
     }
     if (t) {
+      const lit = shadows.filter((s) => !s.pruned && !s.blocked);
+      const notLit = shadows
+        .filter((s) => s.pruned || s.blocked)
+        .map((s) => `${lightOf(s)} ${s.pruned ? "behind" : "blocked"}`);
+      const absent =
+        shadows.length === 0
+          ? "the tree has no shadow rays here (no lights, or shadows off), so it records no L_i"
+          : "";
+      const notLitTex = notLit.length ? `;\\quad \\text{not counted: light ${notLit.join(", light ")}}` : "";
+      const notLitText = notLit.length ? `; not counted: light ${notLit.join(", light ")}` : "";
+      const perLightD = lit.map(
+        (s) =>
+          `\\mathbf N\\cdot\\mathbf L_{${lightOf(s)}} = ${texNum(nl(s), 3)},\\ I_{${lightOf(s)}} = ${texColour(s.color, 3)}`,
+      );
       push({
         kind: "diffuse",
         nodeId: id,
         line: 9,
         title: "Local term: diffuse (lit lights)",
-        tex: `I_{diffuse} = \\sum_{i\\ \\text{lit}} k_d\\, I_i\\,(\\mathbf N\\cdot\\mathbf L_i) = ${texColour(t.diffuse)}`,
-        text: `Diffuse, summed over the lights whose shadow ray got through: ${plainColour(t.diffuse)}.`,
+        tex: `I_{diffuse} = k_d \\sum_{i\\ \\text{lit}} I_i\\,(\\mathbf N\\cdot\\mathbf L_i),\\quad ${coef("k_d", mat?.diffuse)}${perLightD.length ? `;\\quad ${perLightD.join(";\\quad ")}` : ""}${notLitTex} \\;\\Rightarrow\\; I_{diffuse} = ${texColour(t.diffuse)}`,
+        text: `Diffuse, k_d${mat ? ` = ${plainColour(mat.diffuse)}` : ""} times each lit light's I_i (N·L_i): ${lit.map((s) => `light ${lightOf(s)}: N·L = ${num(nl(s), 3)}, I = ${plainColour(s.color, 3)}`).join("; ") || absent || "no light is lit"}${notLitText}. The tree's sum: ${plainColour(t.diffuse)}.`,
       });
+      // R_i·V = (2(N·L_i)N − L_i)·V = 2(N·L_i)(N·V) − L_i·V with V = −d: dot products of reported vectors.
+      const d = n.direction;
+      const nv = d ? -dot(h.normal, d) : null;
+      const rv = (s: RayNode): number | null => {
+        const a = nl(s);
+        return a !== null && nv !== null && s.direction && d ? 2 * a * nv + dot(s.direction, d) : null;
+      };
+      const perLightS = lit.map(
+        (s) =>
+          `\\mathbf R_{${lightOf(s)}}\\cdot\\mathbf V = 2(\\mathbf N\\cdot\\mathbf L_{${lightOf(s)}})(\\mathbf N\\cdot\\mathbf V) - \\mathbf L_{${lightOf(s)}}\\cdot\\mathbf V = ${texNum(rv(s), 4)}`,
+      );
+      const tiny = hasTiny(t.specular) ? ` (${TINY_NOTE})` : "";
       push({
         kind: "specular",
         nodeId: id,
         line: 9,
         title: "Local term: specular (Phong, lit lights)",
-        tex: `I_{specular} = \\sum_{i\\ \\text{lit}} k_s\\, I_i\\,(\\mathbf R_i\\cdot\\mathbf V)^{n} = ${texColour(t.specular)}`,
-        text: `Specular (Phong highlight), summed over the lit lights: ${plainColour(t.specular)}.`,
+        tex: `I_{specular} = k_s \\sum_{i\\ \\text{lit}} I_i \\max(0, \\mathbf R_i\\cdot\\mathbf V)^{n},\\quad ${coef("k_s", mat?.specular)},\\ n = ${mat ? texNum(mat.shininess) : "\\text{shininess}"}${nv !== null && lit.length ? `;\\quad \\mathbf N\\cdot\\mathbf V = ${texNum(nv, 3)};\\quad ${perLightS.join(";\\quad ")}` : ""}${notLitTex} \\;\\Rightarrow\\; I_{specular} = ${texColour(t.specular)}`,
+        text: `Specular (the Phong highlight), k_s${mat ? ` = ${plainColour(mat.specular)}` : ""} times each lit light's I_i max(0, R_i·V)^n with n = ${mat ? num(mat.shininess) : "the shininess"}: ${lit.map((s) => `light ${lightOf(s)}: R·V = ${num(rv(s), 4)}`).join("; ") || absent || "no light is lit"}. The tree's sum: ${plainColour(t.specular)}${tiny}.`,
       });
     }
     for (const c of n.children) {
@@ -313,13 +398,23 @@ export function deriveSteps(tree: RayTree): StepScript {
       const cid = idOf.get(c) ?? "";
       const refl = c.kind === "reflected";
       const k = refl ? "k_s" : "k_t";
+      const kPlain = refl ? "k_s" : "k_t";
+      // The child's coefficient: the scene file's, else the ratio of the weights the tree reports.
+      const kv: Vec3 =
+        (mat && (refl ? mat.specular : mat.transmission)) ??
+        (c.weight.map((w, j) => {
+          const p = n.weight[j] ?? 0;
+          return p ? w / p : 0;
+        }) as Vec3);
+      const kTex = texColour(kv, 3);
       const callLine = refl ? 12 : 16;
       const pruneLine = refl ? 11 : 15;
       const rf = h.refraction;
       if (!refl && rf) {
+        const sin2 = texAgainst(rf.sin2_out, 1);
         const snell = rf.tir
-          ? `\\sin^2\\theta_{out} = \\beta^2(1-\\cos^2\\theta_{in}) = ${texNum(rf.beta)}^2\\,(1-${texNum(rf.cos_in)}^2) = ${texNum(rf.sin2_out)} > 1 \\;\\Rightarrow\\; \\text{total internal reflection},\\ \\theta_{in} = ${texNum(rf.theta_in_deg)}^\\circ`
-          : `n_{in}\\sin\\theta_{in} = n_{out}\\sin\\theta_{out}:\\ ${texNum(h.n_in)}\\sin ${texNum(rf.theta_in_deg)}^\\circ = ${texNum(h.n_out)}\\sin ${texNum(rf.theta_out_deg)}^\\circ;\\quad \\sin^2\\theta_{out} = \\beta^2(1-\\cos^2\\theta_{in}) = ${texNum(rf.beta)}^2\\,(1-${texNum(rf.cos_in)}^2) = ${texNum(rf.sin2_out)} \\le 1`;
+          ? `\\sin^2\\theta_{out} = \\beta^2(1-\\cos^2\\theta_{in}) = ${texNum(rf.beta)}^2\\,(1-${texNum(rf.cos_in)}^2) = ${sin2} > 1 \\;\\Rightarrow\\; \\text{total internal reflection},\\ \\theta_{in} = ${texNum(rf.theta_in_deg)}^\\circ`
+          : `n_{in}\\sin\\theta_{in} = n_{out}\\sin\\theta_{out}:\\ ${texNum(h.n_in)}\\sin ${texNum(rf.theta_in_deg)}^\\circ = ${texNum(h.n_out)}\\sin ${texNum(rf.theta_out_deg)}^\\circ;\\quad \\sin^2\\theta_{out} = \\beta^2(1-\\cos^2\\theta_{in}) = ${texNum(rf.beta)}^2\\,(1-${texNum(rf.cos_in)}^2) = ${sin2} \\le 1`;
         push({
           kind: rf.tir ? "tir" : "snell",
           nodeId: cid,
@@ -329,8 +424,8 @@ export function deriveSteps(tree: RayTree): StepScript {
             : "Snell's law: the transmitted direction exists",
           tex: snell,
           text: rf.tir
-            ? `β = ${num(rf.beta)}, θin = ${num(rf.theta_in_deg)}°: sin²θout = ${num(rf.sin2_out)} > 1, so there is no transmitted ray (total internal reflection).`
-            : `Snell's law with β = n_in/n_out = ${num(rf.beta)}: θin = ${num(rf.theta_in_deg)}° bends to θout = ${num(rf.theta_out_deg)}°; sin²θout = ${num(rf.sin2_out)} ≤ 1, so the ray is transmitted.`,
+            ? `β = ${num(rf.beta)}, θin = ${num(rf.theta_in_deg)}°: sin²θout = ${numAgainst(rf.sin2_out, 1)} > 1, so there is no transmitted ray (total internal reflection).`
+            : `Snell's law with β = n_in/n_out = ${num(rf.beta)}: θin = ${num(rf.theta_in_deg)}° bends to θout = ${num(rf.theta_out_deg)}°; sin²θout = ${numAgainst(rf.sin2_out, 1)} ≤ 1, so the ray is transmitted.`,
         });
         if (c.pruned === "total_internal_reflection") continue;
       } else if (c.pruned === "total_internal_reflection") {
@@ -351,30 +446,31 @@ export function deriveSteps(tree: RayTree): StepScript {
           line: pruneLine,
           title: `Pruned: max depth (${c.kind} ray not cast)`,
           tex: `\\text{rDepth} = \\text{max\\_depth} - \\text{depth} = ${maxDepth} - ${n.depth} = ${frame.rDepth} \\;\\Rightarrow\\; \\text{stop: } ${k}\\cdot\\text{getColor}(\\ldots)\\ \\text{is not added}`,
-          text: `The ${c.kind} ray is not cast: this hit is at depth ${n.depth} = max_depth ${maxDepth} (rDepth 0).`,
+          text: `The ${c.kind} ray is not cast: this hit is at tree depth ${n.depth} = max_depth ${maxDepth}, so the remaining depth rDepth is 0.`,
         });
         continue;
       }
       if (c.pruned === "min_contribution") {
+        const w = maxComponent(c.weight);
         push({
           kind: "prune",
           nodeId: cid,
           line: pruneLine,
           title: `Pruned: contribution too small (${c.kind} ray not cast)`,
-          tex: `\\max(w\\cdot ${k}) = ${texNum(maxComponent(c.weight), 4)} < \\text{min\\_contribution} = ${texNum(settings.min_contribution, 3)} \\;\\Rightarrow\\; \\text{stop}`,
-          text: `The ${c.kind} ray is not cast: its weight ${num(maxComponent(c.weight), 4)} is below min_contribution ${num(settings.min_contribution, 3)}.`,
+          tex: `\\max(w\\cdot ${k}) = ${texAgainst(w, settings.min_contribution, 4)} < \\text{min\\_contribution} = ${texNum(settings.min_contribution, 3)} \\;\\Rightarrow\\; \\text{stop}`,
+          text: `The ${c.kind} ray is not cast: its weight ${numAgainst(w, settings.min_contribution, 4)} is below min_contribution ${num(settings.min_contribution, 3)}.`,
         });
         continue;
       }
-      // A recursive call, made by cast_child.
+      // A recursive call, made by cast_child: the remaining depth goes down by one, the weight is scaled.
       push({
         kind: "call",
         phase: "cast_child",
         nodeId: cid,
         line: callLine,
-        title: `Recursive call: getColor(${refl ? "R'" : "T'"}, ${frame.rDepth - 1}, w·${refl ? "k_s" : "k_t"})`,
-        tex: `\\text{getColor}\\big(${rayName(c, cid)},\\ \\text{rDepth}-1 = ${frame.rDepth - 1},\\ w\\cdot ${k} = ${texColour(n.weight)}\\cdot ${k} = ${texColour(c.weight)}\\big)`,
-        text: `Recursive call for the ${c.kind} ray with rDepth ${frame.rDepth - 1} and weight ${plainColour(c.weight)} (= ${plainColour(n.weight)} × ${refl ? "k_s" : "k_t"}).`,
+        title: `Recursive call: getColor(${refl ? "R'" : "T'"}, rDepth − 1 = ${frame.rDepth - 1}, w·${kPlain}) for the depth-${c.depth} ${c.kind} ray`,
+        tex: `\\text{getColor}\\big(${rayName(c, cid)},\\ \\text{rDepth}-1 = ${frame.rDepth} - 1 = ${frame.rDepth - 1},\\ w\\cdot ${k} = ${texColour(n.weight)}\\cdot ${kTex} = ${texColour(c.weight)}\\big)`,
+        text: `Recursive call for the ${c.kind} ray (tree depth ${c.depth}) with the remaining depth rDepth ${frame.rDepth - 1} and weight ${plainColour(c.weight)} = ${plainColour(n.weight)} × ${kPlain} ${plainColour(kv, 3)}.`,
       });
       visit(c, cid);
       const add = t ? (refl ? t.reflected : t.transmitted) : ([0, 0, 0] as Vec3);
@@ -382,9 +478,9 @@ export function deriveSteps(tree: RayTree): StepScript {
         kind: "accumulate",
         nodeId: cid,
         line: callLine,
-        title: `Back from the ${c.kind} ray: scale by ${refl ? "k_s" : "k_t"} and add`,
-        tex: `\\text{color} \\mathrel{+}= ${k}\\cdot\\text{getColor}(${rayName(c, cid)}) = ${k}\\cdot ${texColour(c.color)} = ${texColour(add)}`,
-        text: `The ${c.kind} ray returned ${plainColour(c.color)}; scaled by ${refl ? "k_s" : "k_t"} it adds ${plainColour(add)}.`,
+        title: `Back from the ${c.kind} ray: scale by ${kPlain} and add`,
+        tex: `\\text{color} \\mathrel{+}= ${k}\\cdot\\text{getColor}(${rayName(c, cid)}) = ${kTex}\\cdot ${texColour(c.color)} = ${texColour(add)}`,
+        text: `The ${c.kind} ray returned ${plainColour(c.color)}; scaled by ${kPlain} = ${plainColour(kv, 3)} it adds ${plainColour(add)}.`,
       });
     }
     if (t) {
@@ -396,15 +492,18 @@ export function deriveSteps(tree: RayTree): StepScript {
         ["k_s I_{R'}", t.reflected],
         ["k_t I_{T'}", t.transmitted],
       ];
-      const shown = parts.filter(([, v]) => !isZero(v));
-      const sum = shown.length ? shown.map(([, v]) => texColour(v, 3)).join(" + ") : "0";
+      // Terms below 10⁻⁶ in every channel are left out of the printed sum (TINY_NOTE).
+      const shown = parts.filter(([, v]) => !isZero(v) && !allTiny(v));
+      const left = parts.some(([, v]) => !isZero(v) && allTiny(v));
+      // One term is the colour itself: print it once, not as a sum equal to itself.
+      const sum = shown.length > 1 ? `${shown.map(([, v]) => texColour(v, 3)).join(" + ")} = ` : "";
       push({
         kind: "return",
         nodeId: id,
         line: 17,
         title: n.kind === "primary" ? "Return the pixel's colour" : `Return the ${n.kind} ray's colour`,
-        tex: `\\text{color} = I_e + I_a + I_d + I_s + k_s I_{R'} + k_t I_{T'} = ${sum} = ${texColour(n.color)}${n.kind === "primary" ? `\\;\\to\\; \\text{rgb8 } (${tree.rgb8.join(",")})` : ""}`,
-        text: `getColor returns the sum of the terms, ${plainColour(n.color)}${n.kind === "primary" ? `: the pixel, rgb8 (${tree.rgb8.join(", ")})` : ""}.`,
+        tex: `\\text{color} = I_e + I_a + I_d + I_s + k_s I_{R'} + k_t I_{T'} = ${sum}${texColour(n.color)}${n.kind === "primary" ? `\\;\\to\\; \\text{rgb8 } (${tree.rgb8.join(",")})` : ""}`,
+        text: `getColor returns the sum of the terms, ${plainColour(n.color)}${n.kind === "primary" ? `: the pixel, rgb8 (${tree.rgb8.join(", ")})` : ""}${left ? ` (${TINY_NOTE})` : ""}.`,
       });
     }
     stack.pop();
@@ -416,9 +515,9 @@ export function deriveSteps(tree: RayTree): StepScript {
       kind: "call",
       nodeId: "0",
       line: 1,
-      title: `getColor(R, ${maxDepth}, 1) for pixel ${tree.pixel.join(",")}`,
+      title: `getColor(R, ${maxDepth}, 1) for pixel ${tree.pixel.join(",")}: rDepth ${maxDepth} is the remaining depth`,
       tex: `\\text{getColor}\\big(R,\\ \\text{rDepth} = \\text{max\\_depth} = ${maxDepth},\\ w = ${texColour(tree.weight)}\\big)`,
-      text: `The pixel's colour is getColor of the primary ray with rDepth = max_depth = ${maxDepth} and weight 1.`,
+      text: `The pixel's colour is getColor of the primary ray with rDepth = max_depth = ${maxDepth} and weight 1. rDepth is the depth that remains: each recursive call passes rDepth − 1, while the tree's depth of that child is one more (rDepth = max_depth − depth).`,
     },
     [],
   );
