@@ -1,5 +1,7 @@
 // The lessons, read from the repository's lessons/ folder at build time. Each lessons/<id>/ has
-// scene.json and, once written, lesson.json (title, summary, pixel, question) and lesson.md.
+// scene.json and, once written, lesson.json (title, summary, pixel, question) and lesson.md; a
+// lesson may have more scenes, lessons/<id>/scene-<name>.json (a broken variant to compare, say),
+// which the lesson panel offers to open (lesson.json "scenes" gives each a title and summary).
 
 export interface LessonMeta {
   title?: string;
@@ -7,6 +9,15 @@ export interface LessonMeta {
   pixel?: [number, number];
   question?: unknown;
   [key: string]: unknown;
+}
+
+/** A second scene of a lesson (lessons/<id>/scene-<name>.json), opened from the lesson panel. */
+export interface LessonScene {
+  /** Its file name, e.g. "scene-broken.json", as the lesson text names it. */
+  file: string;
+  title: string;
+  summary: string;
+  sceneJson: string;
 }
 
 export interface Lesson {
@@ -18,9 +29,16 @@ export interface Lesson {
   sceneJson: string;
   /** The lesson's Markdown text, or null when it has none yet. */
   markdown: string | null;
+  /** Its other scenes, by file name. */
+  scenes?: LessonScene[];
 }
 
 const scenes = import.meta.glob<string>("../../../lessons/*/scene.json", {
+  query: "?raw",
+  import: "default",
+  eager: true,
+});
+const extraScenes = import.meta.glob<string>("../../../lessons/*/scene-*.json", {
   query: "?raw",
   import: "default",
   eager: true,
@@ -53,6 +71,27 @@ function parseMeta(id: string, text: string | undefined, problems: string[]): Le
     problems.push(`lessons/${id}/lesson.json: ${(e as Error).message}`);
   }
   return null;
+}
+
+/** A lesson's other scenes, described by lesson.json's "scenes": {"scene-x.json": {title, summary}}. */
+function scenesOf(id: string, meta: LessonMeta | null): LessonScene[] {
+  const described = (meta?.scenes && typeof meta.scenes === "object" ? meta.scenes : {}) as Record<
+    string,
+    { title?: unknown; summary?: unknown }
+  >;
+  const out: LessonScene[] = [];
+  for (const [path, sceneJson] of Object.entries(extraScenes)) {
+    if (idOf(path) !== id) continue;
+    const file = path.split("/").at(-1) ?? path;
+    const d = described[file] ?? {};
+    out.push({
+      file,
+      title: typeof d.title === "string" ? d.title : file,
+      summary: typeof d.summary === "string" ? d.summary : "",
+      sceneJson,
+    });
+  }
+  return out.sort((a, b) => a.file.localeCompare(b.file));
 }
 
 function validPixel(p: unknown): [number, number] | null {
@@ -88,6 +127,7 @@ export function loadCatalog(): LessonCatalog {
       meta,
       sceneJson,
       markdown: textById.get(id) ?? null,
+      scenes: scenesOf(id, meta),
     });
   }
   let order: string[] = [];
