@@ -2,6 +2,13 @@
 // are slow), the selected pixel by pointer or keyboard, and the ray tree drawn over it.
 // `data-render-state` on the canvas is "rendering", "done" (the full-resolution frame is complete)
 // or "error"; `data-coarse` tells whether the coarse frame ran.
+//
+// The frame's figures are shown so that two settings can be compared honestly: the rays by kind on
+// the page, the full frame's time apart from the coarse preview's, the workers' own tracing time
+// beside the wall-clock time, the first frame since the page opened marked as a warm-up (the
+// browser compiles the tracer while it runs it), and the best of the frames timed with the same
+// settings ("Time again" renders once more), since one frame of a few tens of milliseconds on a
+// busy machine varies by a factor of two.
 
 import { errorLines } from "../core/errors";
 import type { SceneInfo } from "../core/types";
@@ -14,6 +21,12 @@ import { num } from "./treeText";
 
 /** A full frame quicker than this (ms) needs no coarse frame first. */
 const COARSE_BELOW_MS = 50;
+
+/** The frames timed with one set of options: their wall-clock and tracing times, ms. */
+interface Timings {
+  wall: number[];
+  trace: number[];
+}
 
 export interface ImageViewElements {
   stack: HTMLElement;
@@ -30,8 +43,17 @@ export class ImageView {
   private drawn: DrawnSegment[] = [];
   private lastFullMs = Number.POSITIVE_INFINITY;
   private renderSeq = 0;
+  /** Full frames finished since the page opened (the first one is the warm-up). */
+  private fullFrames = 0;
+  /** Warm frames by options, for the best-of figure; cleared with a new scene. */
+  private timings = new Map<string, Timings>();
+  private readonly kinds: HTMLElement;
+  private readonly timing: HTMLElement;
+  private readonly timingText: HTMLElement;
   /** Called when a full-resolution frame is complete (the inspection view waits for it). */
   onFrameDone: () => void = () => {};
+  /** "Time again": render the same frame once more (the page renders again with unchanged settings). */
+  onTimeAgain: () => void = () => {};
   /** Called with the error lines when the tracer refuses the settings. */
   onRenderError: (lines: string[]) => void = () => {};
 
@@ -47,6 +69,23 @@ export class ImageView {
     this.build.dataset.testid = "wasm-build";
     this.build.className = "wasm-build";
     e.stats.after(this.build);
+    // Rays by kind, and what the time means, on lines of their own under the status row.
+    this.kinds = document.createElement("p");
+    this.kinds.className = "render-kinds";
+    this.kinds.dataset.testid = "render-kinds";
+    this.timing = document.createElement("p");
+    this.timing.className = "render-timing hint";
+    this.timing.dataset.testid = "render-timing";
+    const again = document.createElement("button");
+    again.type = "button";
+    again.className = "small";
+    again.dataset.testid = "time-again";
+    again.textContent = "Time again";
+    again.title = "Render the same frame once more, to compare the best of several frames";
+    again.addEventListener("click", () => this.onTimeAgain());
+    this.timingText = document.createElement("span");
+    this.timing.append(this.timingText, " ", again);
+    e.stats.parentElement?.after(this.kinds, this.timing);
 
     const s = app.store;
     s.watch(
@@ -62,6 +101,7 @@ export class ImageView {
         if (!scene) return;
         e.canvas.width = scene.info.camera.width;
         e.canvas.height = scene.info.camera.height;
+        this.timings.clear();
         this.drawOverlay();
         this.render();
       },
@@ -204,21 +244,66 @@ export class ImageView {
           progress.value = done;
         },
         done: (s) => {
+          if (seq !== this.renderSeq) return;
           canvas.dataset.renderState = "done";
           this.lastFullMs = s.ms;
+          this.fullFrames++;
           this.onFrameDone();
           const sec = s.ms / 1000;
           const rps = sec > 0 ? s.rays / sec : 0;
+          // The workers' own time spent tracing this frame's tiles: the work, without the waiting.
+          const traceMs = s.busyMs.reduce((a, b) => a + b, 0);
           stats.textContent = `${num(s.ms, 3)} ms · ${(rps / 1e6).toFixed(2)} M rays/s · ${s.rays.toLocaleString("en")} rays · ${s.workers} worker${s.workers === 1 ? "" : "s"}`;
           this.showBuild(s.build);
           stats.dataset.ms = String(s.ms);
+          stats.dataset.traceMs = String(traceMs);
           stats.dataset.rays = String(s.rays);
           stats.dataset.workers = String(s.workers);
-          stats.title = `primary ${s.counts[0]}, reflected ${s.counts[1]}, transmitted ${s.counts[2]}, shadow ${s.counts[3]}`;
+          stats.dataset.counts = s.counts.join(",");
+          stats.dataset.warmup = String(this.fullFrames === 1);
+          stats.removeAttribute("title");
+          const [primary, reflected, transmitted, shadow] = s.counts.map((c) => c.toLocaleString("en"));
+          this.kinds.textContent = `Rays by kind: primary ${primary} · reflected ${reflected} · transmitted ${transmitted} · shadow ${shadow}`;
+          this.showTiming(
+            opts,
+            s.ms,
+            traceMs,
+            canvas.dataset.coarse === "done" ? Number(stats.dataset.coarseMs) : null,
+          );
         },
         error: (message) => this.renderFailed(message),
       },
     );
+  }
+
+  /** What the frame's time means: warm-up or not, the coarse preview apart, the best of its settings. */
+  private showTiming(opts: string, wall: number, trace: number, coarseMs: number | null): void {
+    const parts: string[] = [];
+    parts.push(`This frame: ${num(wall, 3)} ms on the clock, ${num(trace, 3)} ms of tracing in the workers.`);
+    if (coarseMs !== null)
+      parts.push(`The ¼-size preview before it (${num(coarseMs, 3)} ms) is not counted.`);
+    if (this.fullFrames === 1) {
+      parts.push(
+        "It is the first frame since the page opened: the browser compiles the tracer while it runs, so it is slower than the ones after it — time again before comparing.",
+      );
+    } else {
+      const t = this.timings.get(opts) ?? { wall: [], trace: [] };
+      t.wall.push(wall);
+      t.trace.push(trace);
+      this.timings.set(opts, t);
+      if (t.wall.length > 1)
+        parts.push(
+          `Best of the ${t.wall.length} frames with these settings: ${num(Math.min(...t.wall), 3)} ms on the clock, ${num(Math.min(...t.trace), 3)} ms of tracing.`,
+        );
+      else
+        parts.push(
+          "One frame varies with what else the machine is doing: time again to compare the best of a few.",
+        );
+      this.e.stats.dataset.bestMs = String(Math.min(...t.wall));
+      this.e.stats.dataset.bestTraceMs = String(Math.min(...t.trace));
+      this.e.stats.dataset.frames = String(t.wall.length);
+    }
+    this.timingText.textContent = parts.join(" ");
   }
 
   private renderFailed(message: string): void {
@@ -241,7 +326,20 @@ export class ImageView {
     });
   }
 
+  /** Shows or hides the rays drawn over the image (the image and its pixel selection stay). */
+  setOverlayShown(on: boolean): void {
+    this.e.overlay.style.visibility = on ? "" : "hidden";
+    this.e.stack.dataset.overlay = on ? "shown" : "hidden";
+    if (!on && this.app.state.highlightFromView) this.app.setHighlight(null);
+  }
+
+  private get overlayShown(): boolean {
+    return this.e.stack.dataset.overlay !== "hidden";
+  }
+
   private hover(ev: PointerEvent): void {
+    // hidden rays are not picked: the pointer then only selects pixels
+    if (!this.overlayShown) return;
     const r = this.e.stack.getBoundingClientRect();
     const id = pick(this.drawn, { x: ev.clientX - r.left, y: ev.clientY - r.top });
     if (id !== this.app.state.highlight) this.app.setHighlight(id, true);
@@ -270,5 +368,47 @@ export class ImageView {
       ev.preventDefault();
       this.app.selectPixel(x, y);
     }
+  }
+}
+
+/** A view whose drawn rays can be hidden. */
+export interface OverlayOwner {
+  setOverlayShown(on: boolean): void;
+}
+
+/**
+ * The show/hide switch of the rays drawn over the image and the inspection view: a button and the
+ * key H, so what lies under stacked labels and rays can be seen (the selected pixel and its tree
+ * stay; only the drawing goes).
+ */
+export class OverlaySwitch {
+  private on = true;
+  constructor(
+    private readonly button: HTMLButtonElement | null,
+    private readonly views: OverlayOwner[],
+  ) {
+    button?.addEventListener("click", () => this.set(!this.on));
+    this.set(true);
+  }
+  get shown(): boolean {
+    return this.on;
+  }
+  set(on: boolean): void {
+    this.on = on;
+    for (const v of this.views) v.setOverlayShown(on);
+    if (this.button) {
+      this.button.setAttribute("aria-pressed", String(!on));
+      this.button.textContent = on ? "Hide rays" : "Show rays";
+      this.button.title = `${on ? "Hide" : "Show"} the rays drawn over the image and the inspection view (H)`;
+    }
+  }
+  /** H toggles; returns whether the key was handled. */
+  handleKey(ev: KeyboardEvent): boolean {
+    if (ev.ctrlKey || ev.metaKey || ev.altKey) return false;
+    const t = ev.target as HTMLElement | null;
+    if (t?.closest("input, textarea, select, [contenteditable=true]")) return false;
+    if (ev.key !== "h" && ev.key !== "H") return false;
+    this.set(!this.on);
+    return true;
   }
 }

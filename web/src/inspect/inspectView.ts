@@ -1,7 +1,7 @@
 // The inspection view: the scene from an orbiting camera (rendered by the click worker), with the
 // eye, the image plane, the lights and the selected pixel's rays drawn in it. Drag, wheel or arrow
-// keys orbit; Home resets. A drag renders coarse frames and the full frame when it ends; a full
-// frame waits for the main image's frame (which has the cores first).
+// keys orbit; Home resets. A drag or new settings render a coarse frame at once and the full frame
+// after; a full frame waits for the main image's frame (which has the cores first).
 
 import { errorLines } from "../core/errors";
 import type { CameraInfo, CameraSpec, SceneInfo, Vec3 } from "../core/types";
@@ -83,7 +83,13 @@ export class InspectView {
         this.render(false);
       },
     );
-    s.watch(optionsOf, () => this.render(false));
+    // New settings: a coarse frame at once, which also cancels a full frame of the old settings
+    // still in flight (left running, it would compete for the cores with the main image's new
+    // frame and show in that frame's time); the full frame waits for the main image's.
+    s.watch(optionsOf, () => {
+      this.render(true);
+      this.render(false);
+    });
     this.listen();
     new ResizeObserver(() => this.drawOverlay()).observe(e.stack);
   }
@@ -164,6 +170,12 @@ export class InspectView {
     if (tree) this.drawn = drawTree(g, cam, flat, o, { primaryAsPoint: false });
   }
 
+  /** Shows or hides the scene schematic and the rays drawn over the inspection view. */
+  setOverlayShown(on: boolean): void {
+    this.e.overlay.style.visibility = on ? "" : "hidden";
+    this.e.stack.dataset.overlay = on ? "shown" : "hidden";
+  }
+
   private orbitChanged(): void {
     this.render(true);
     window.clearTimeout(this.refineTimer);
@@ -188,6 +200,7 @@ export class InspectView {
         this.orbitChanged();
         return;
       }
+      if (stack.dataset.overlay === "hidden") return;
       const r = stack.getBoundingClientRect();
       const id = pick(this.drawn, { x: ev.clientX - r.left, y: ev.clientY - r.top });
       if (id !== this.app.state.highlight) this.app.setHighlight(id, true);

@@ -6,9 +6,10 @@ import { followApp, labsHost } from "../../app/labsHost";
 import { ProblemsPanel } from "../../app/problemsPanel";
 import { SettingsPanel } from "../../app/settingsPanel";
 import { SharePanel } from "../../app/sharePanel";
+import { diagnosticText } from "../../core/errors";
 import { SceneEditor } from "../../edit/editor";
 import { validateScene } from "../../edit/validateScene";
-import { ImageView } from "../../inspect/imageView";
+import { ImageView, OverlaySwitch } from "../../inspect/imageView";
 import { InspectView } from "../../inspect/inspectView";
 import type { RayFocus } from "../../inspect/overlay";
 import { TreePanel } from "../../inspect/treePanel";
@@ -16,7 +17,7 @@ import { EpsilonLab } from "../../labs/epsilonLab";
 import { SpeedPanel } from "../../labs/speedPanel";
 import { $ } from "../../lib/dom";
 import { parseState } from "../../lib/urlState";
-import { LessonPanel } from "../../teach/lessonPanel";
+import { LessonPanel, sceneTitle } from "../../teach/lessonPanel";
 import { type Lesson, loadCatalog } from "../../teach/lessons";
 import { renderLessonHtml } from "../../teach/lessonText";
 import { Presenter } from "../../teach/presenter";
@@ -87,7 +88,12 @@ const inspect = new InspectView(
   () => image.rendering,
 );
 image.onFrameDone = () => inspect.mainFrameDone();
+const overlaySwitch = new OverlaySwitch(
+  document.getElementById("overlay-toggle") as HTMLButtonElement | null,
+  [image, inspect],
+);
 image.onRenderError = (lines) => settings.showRenderError(lines);
+image.onTimeAgain = () => app.refresh();
 new TreePanel(app, {
   panel: $<HTMLElement>("tree-panel"),
   tree: treeEl,
@@ -150,7 +156,7 @@ const presenter = new Presenter({
   back: () => stepper.act("back"),
 });
 document.addEventListener("keydown", (ev) => {
-  if (presenter.handleKey(ev) || stepper.handleKey(ev)) ev.preventDefault();
+  if (presenter.handleKey(ev) || overlaySwitch.handleKey(ev) || stepper.handleKey(ev)) ev.preventDefault();
 });
 
 // The labs: the epsilon lab in the settings panel (next to the offset and epsilon it drives), the
@@ -182,9 +188,26 @@ new LessonPanel(
     body: $<HTMLDivElement>("lesson-body"),
     prev: document.getElementById("lesson-prev") as HTMLButtonElement | null,
     next: document.getElementById("lesson-next") as HTMLButtonElement | null,
+    scenes: document.getElementById("lesson-scenes"),
   },
   chooseLesson,
   renderLessonHtml,
+  {
+    open(l, scene) {
+      epsilonLab.leavePreset();
+      if (!scene) {
+        void app.openLesson(l, app.view.pixel, sceneFor);
+        return;
+      }
+      // The editor shows the other scene (it is not kept as an edit of the lesson); the header names it.
+      sceneText.value = scene.sceneJson;
+      void app.useScene(scene.sceneJson, {
+        preset: { title: sceneTitle(l, scene), summary: scene.summary },
+        customScene: false,
+      });
+    },
+    warnings: (text) => validateScene(text).then((r) => r.warnings.map(diagnosticText)),
+  },
 );
 $<HTMLButtonElement>("scene-apply").addEventListener("click", () => {
   // validated first: a bad scene shows its errors and keeps the last good render (editor.ts)
