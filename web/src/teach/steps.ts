@@ -29,7 +29,7 @@ export const PSEUDO_CODE: readonly string[] = [
   "getColor(R, rDepth, w):",
   "  hit ← closest intersection of R",
   "  if no hit: return background",
-  "  entering ← d·N_front < 0; N ← ±N_front, toward R's start",
+  "  entering ← d·N_front < 0; N ← ±N_front to face R",
   "  color ← emission + ambient",
   "  for each light i:",
   "    if N·L_i ≤ 0: continue       # light behind",
