@@ -141,9 +141,10 @@ test("a lesson's settings apply when it opens; the URL wins", async ({ page }) =
   await waitRendered(page);
 });
 
-test("lesson Markdown is sanitized; math survives", async ({ page }) => {
+test("lesson Markdown is sanitized; math survives", async ({ page, consoleErrors }) => {
   await page.goto("./?lesson=ray-casting");
   await waitRendered(page);
+  const before = consoleErrors.length;
   const html = await page.evaluate(() =>
     (window as unknown as Lab).rayTreeLab.renderMarkdown(
       '# T\n\n<img src=x onerror="window.pwned=1"> <script>window.pwned=2</script> [a](javascript:alert(1)) <iframe src="https://example.com"></iframe>\n\n$x_1^2$ and $$\\frac{a}{b}$$',
@@ -153,6 +154,12 @@ test("lesson Markdown is sanitized; math survives", async ({ page }) => {
   expect(html).toContain("katex");
   expect(html).toContain("<h1>T</h1>");
   expect(html).toContain('<annotation encoding="application/x-tex">x_1^2</annotation>');
+  // Parsing the hostile text (DOMPurify parses it in an inert document) makes the browser refuse the
+  // img's inline onerror under the page's Content-Security-Policy and say so on the console: the
+  // expected refusal, a second line of defence; any other console error still fails the test.
+  const fresh = consoleErrors.splice(before);
+  for (const e of fresh)
+    expect(e).toMatch(/inline event handler violates the following Content Security Policy/);
 });
 
 // ---------------------------------------------------------------------------------------------- stepper
@@ -458,4 +465,165 @@ test("export PNG: the image with its overlay", async ({ page }) => {
     if (Math.abs(r - 0xe8) < 12 && Math.abs(g - 0x79) < 12 && Math.abs(b - 0xf9) < 12) magenta++;
   }
   expect(magenta).toBeGreaterThan(20);
+});
+
+// ---------------------------------------------------------------------------------------------- what a student reads
+type TreeNodeJson = {
+  direction: number[] | null;
+  hit: { normal: number[]; entering: boolean } | null;
+  children: TreeNodeJson[];
+};
+
+test("stepper: the normal step shows the sign of d·N_front, which decides entering, then the flip of N", async ({
+  page,
+}) => {
+  const l = lessonJson("classroom");
+  await page.goto("./?lesson=classroom");
+  await waitTree(page, l.pixel);
+  const tree = (await page.evaluate(() =>
+    (window as unknown as Lab).rayTreeLab.tree(),
+  )) as unknown as TreeNodeJson;
+  const node = (id: string) =>
+    id
+      .split(".")
+      .slice(1)
+      .reduce((n, i) => n.children[Number(i)] as TreeNodeJson, tree);
+  const script = await page.evaluate(() => (window as unknown as Lab).rayTreeLab.stepper().steps);
+  const normals = script.map((s, i) => ({ ...s, i })).filter((s) => s.kind === "normal");
+  const entering = normals.find((s) => node(s.nodeId).hit?.entering === true);
+  const leaving = normals.find((s) => node(s.nodeId).hit?.entering === false);
+  if (!entering || !leaving) throw new Error("the classroom pixel has no entering and leaving hit");
+  for (const s of [entering, leaving]) {
+    await page.evaluate((k) => {
+      document.querySelector<HTMLButtonElement>("[data-testid=step-restart]")?.click();
+      for (let i = 0; i < k; i++)
+        document.querySelector<HTMLButtonElement>("[data-testid=step-next]")?.click();
+    }, s.i);
+    await expect(page.getByTestId("stepper")).toHaveAttribute("data-kind", "normal");
+    const n = node(s.nodeId);
+    const d = n.direction ?? [];
+    const N = n.hit?.normal ?? [];
+    const dN = d.reduce((a, x, k) => a + x * (N[k] ?? 0), 0);
+    const front = n.hit?.entering ? dN : -dN;
+    const text = page.getByTestId("step-text");
+    // the test that decides, with its sign, then what it means for N
+    if (n.hit?.entering) {
+      expect(front).toBeLessThan(0);
+      await expect(text).toContainText(/d·N_front = -\d\.\d+ < 0/);
+      await expect(text).toContainText("N = N_front");
+    } else {
+      expect(front).toBeGreaterThan(0);
+      await expect(text).toContainText(/d·N_front = \d\.\d+ > 0/);
+      await expect(text).toContainText("flipped to −N_front");
+    }
+    const formula = page.getByTestId("step-formula");
+    await expect(formula.locator(".katex").first()).toBeVisible();
+    await expect(formula).toContainText("front");
+    expect(await formula.getAttribute("data-tex")).toContain(
+      n.hit?.entering ? "\\text{entering} = \\text{true}" : "\\mathbf N = -\\mathbf N_{front}",
+    );
+  }
+  await waitRendered(page);
+});
+
+test("the tree header counts the rays cast apart from the nodes of rays not cast", async ({ page }) => {
+  const l = lessonJson("classroom");
+  await page.goto("./?lesson=classroom");
+  await waitTree(page, l.pixel);
+  const nodes = await treeNodes(page);
+  const notCast = nodes.filter((n) => n.pruned !== null).length;
+  expect(notCast).toBeGreaterThan(0);
+  await expect(page.locator("#tree-status")).toContainText(
+    `${nodes.length - notCast} rays cast + ${notCast} not cast`,
+  );
+  // the matte ball of the optimizations lesson: three rays cast, nothing else
+  await page.goto("./?lesson=optimizations");
+  await waitTree(page, lessonJson("optimizations").pixel);
+  await expect(page.locator("#tree-status")).toContainText("· 3 rays cast ·");
+  // and the render's rays by kind are on the page, as the lesson's table has them
+  await waitRendered(page);
+  await expect(page.getByTestId("render-kinds")).toHaveText(
+    "Rays by kind: primary 120,000 · reflected 29,545 · transmitted 30,203 · shadow 244,373",
+  );
+});
+
+test("in-and-out: its broken scene opens from the page, with the core's warnings, and the good one comes back", async ({
+  page,
+}) => {
+  const l = lessonJson("in-and-out");
+  await page.goto("./?lesson=in-and-out");
+  await waitRendered(page);
+  await waitTree(page, l.pixel);
+  const scenes = page.getByTestId("lesson-scenes");
+  await expect(scenes).toBeVisible();
+  const broken = scenes.locator('[data-testid=lesson-scene][data-file="scene-broken.json"]');
+  await expect(broken).toHaveText("Open scene-broken.json");
+  await broken.click();
+  await expect(page.getByTestId("lesson-title")).toContainText("scene-broken.json");
+  await expect(broken).toHaveAttribute("aria-pressed", "true");
+  await waitRendered(page);
+  await expect(page.getByTestId("scene-text")).toHaveValue(
+    readFileSync(join(repo, "lessons", "in-and-out", "scene-broken.json"), "utf8"),
+  );
+  const warnings = page.getByTestId("lesson-scene-warnings");
+  await expect(warnings).toContainText("inconsistent winding");
+  await expect(warnings).toContainText("open mesh");
+  // the workers have the broken scene loaded (its objects, not the lesson's)
+  const info = await page.evaluate(
+    () =>
+      (window as unknown as { rayTreeLab: { sceneInfo(): { objects: unknown[] } } }).rayTreeLab.sceneInfo()
+        .objects.length,
+  );
+  expect(info).toBe(
+    (
+      JSON.parse(readFileSync(join(repo, "lessons", "in-and-out", "scene-broken.json"), "utf8")) as {
+        objects: unknown[];
+      }
+    ).objects.length,
+  );
+  // back to the lesson's own scene
+  await scenes.locator('[data-testid=lesson-scene][data-file="scene.json"]').click();
+  await expect(page.getByTestId("lesson-title")).toHaveText(l.title);
+  await waitRendered(page);
+  await expect(page.getByTestId("scene-text")).toHaveValue(
+    readFileSync(join(repo, "lessons", "in-and-out", "scene.json"), "utf8"),
+  );
+});
+
+test("the rays drawn over the image and the inspection view hide and show again with H", async ({ page }) => {
+  const l = lessonJson("total-internal-reflection");
+  await page.goto("./?lesson=total-internal-reflection");
+  await waitRendered(page);
+  await waitTree(page, l.pixel);
+  const overlay = page.locator("#overlay");
+  const inspectOverlay = page.locator("#inspect-overlay");
+  const toggle = page.getByTestId("overlay-toggle");
+  const visibility = () => overlay.evaluate((c) => getComputedStyle(c).visibility);
+  // the overlay has the tree drawn on it
+  const painted = () =>
+    overlay.evaluate((c: HTMLCanvasElement) => {
+      const d = c.getContext("2d")?.getImageData(0, 0, c.width, c.height).data ?? new Uint8ClampedArray();
+      let n = 0;
+      for (let i = 3; i < d.length; i += 4) if ((d[i] ?? 0) > 0) n++;
+      return n;
+    });
+  expect(await painted()).toBeGreaterThan(50);
+  expect(await visibility()).toBe("visible");
+  await page.locator("body").click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press("h");
+  expect(await visibility()).toBe("hidden");
+  expect(await inspectOverlay.evaluate((c) => getComputedStyle(c).visibility)).toBe("hidden");
+  await expect(toggle).toHaveAttribute("aria-pressed", "true");
+  await expect(toggle).toHaveText("Show rays");
+  // the tree and the selected pixel stay
+  await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-pixel", l.pixel.join(","));
+  await page.keyboard.press("H");
+  expect(await visibility()).toBe("visible");
+  expect(await inspectOverlay.evaluate((c) => getComputedStyle(c).visibility)).toBe("visible");
+  await expect(toggle).toHaveAttribute("aria-pressed", "false");
+  // the button does the same
+  await toggle.click();
+  expect(await visibility()).toBe("hidden");
+  await toggle.click();
+  expect(await visibility()).toBe("visible");
 });
