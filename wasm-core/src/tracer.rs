@@ -207,7 +207,12 @@ impl<'a> Tracer<'a> {
         // Shadow and reflected rays leave on the same side, so they share one offset origin.
         let casts_shadows =
             opts.terms.shadows && (use_diffuse || use_specular) && !scene.lights.is_empty();
-        let mut at = Shading {
+        let front_origin = if casts_shadows || reflects {
+            self.offset(p, hit.p_error, n)
+        } else {
+            p
+        };
+        Shading {
             d,
             p,
             p_error: hit.p_error,
@@ -223,12 +228,8 @@ impl<'a> Tracer<'a> {
             use_diffuse,
             use_specular,
             reflects,
-            front_origin: p,
-        };
-        if casts_shadows || reflects {
-            at.front_origin = self.offset(p, hit.p_error, n);
+            front_origin,
         }
-        at
     }
 
     /// The hit point `p` (error bound `p_error`) moved off the surface toward `side` (±n) by the
