@@ -3,17 +3,79 @@
 //! closest hits and any-hit traversal for shadow rays. Planes are unbounded and stay outside it.
 
 use std::mem::MaybeUninit;
+use std::ops::{Add, Div, Mul};
 
 use crate::geometry::{Candidate, Prim, Ray, Shape};
 use crate::real::{self, gamma, BoxV, Real, V3};
 
-/// Primitives per leaf at most; and the bin count of the SAH sweep.
+/// Primitives per leaf at most (up to 4× that when the SAH finds a leaf cheaper); and the bin
+/// count of the SAH sweep.
 const MAX_LEAF: usize = 4;
 const BINS: usize = 12;
 /// Below this depth, splits are by median count: with at most 2^22 primitives the tree then stays
-/// under 40 + 22 levels, inside the fixed traversal stack of `STACK` entries.
+/// under 40 + 22 levels, inside the fixed traversal stack of `STACK` entries. More primitives
+/// lower it (`median_depth`), so any count fits.
 const MEDIAN_BELOW_DEPTH: usize = 40;
 const STACK: usize = 64;
+
+/// The depth from which splits are by median count for a tree over `n` primitives: halving by
+/// count then reaches leaves of `MAX_LEAF` within `ceil(log2(n / MAX_LEAF))` more levels, and
+/// the traversal stack (one entry per level at most) must hold them all.
+fn median_depth(n: usize) -> usize {
+    let halvings = (n.div_ceil(MAX_LEAF).max(1) - 1)
+        .checked_ilog2()
+        .map_or(0, |l| l as usize + 1);
+    MEDIAN_BELOW_DEPTH.min(STACK - 2 - halvings)
+}
+
+/// The arithmetic of the SAH costs: the tracer's `Real` (`Narrow`), as every scene whose costs
+/// fit in it is built, or f64 (`Wide`) for a node whose area × primitive count overflows `Real`
+/// (a box of side ~10^19 in f32): there an infinite cost would compare equal to every other and
+/// the split would be lost.
+trait Precision {
+    type F: Copy
+        + PartialOrd
+        + Add<Output = Self::F>
+        + Mul<Output = Self::F>
+        + Div<Output = Self::F>;
+    const ZERO: Self::F;
+    const INFINITY: Self::F;
+    const HALF: Self::F;
+    const MIN_POSITIVE: Self::F;
+    fn area(b: &Aabb) -> Self::F;
+    fn count(n: usize) -> Self::F;
+}
+
+struct Narrow;
+struct Wide;
+
+impl Precision for Narrow {
+    type F = Real;
+    const ZERO: Real = 0.0;
+    const INFINITY: Real = Real::INFINITY;
+    const HALF: Real = 0.5;
+    const MIN_POSITIVE: Real = Real::MIN_POSITIVE;
+    fn area(b: &Aabb) -> Real {
+        b.area()
+    }
+    fn count(n: usize) -> Real {
+        n as Real
+    }
+}
+
+impl Precision for Wide {
+    type F = f64;
+    const ZERO: f64 = 0.0;
+    const INFINITY: f64 = f64::INFINITY;
+    const HALF: f64 = 0.5;
+    const MIN_POSITIVE: f64 = f64::MIN_POSITIVE;
+    fn area(b: &Aabb) -> f64 {
+        b.area_wide()
+    }
+    fn count(n: usize) -> f64 {
+        n as f64
+    }
+}
 
 #[derive(Debug, Clone, Copy)]
 struct Aabb {
@@ -44,6 +106,15 @@ impl Aabb {
         }
         2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
     }
+
+    /// `area` in f64, finite for every finite box.
+    fn area_wide(&self) -> f64 {
+        let d = crate::real::to_world(self.max) - crate::real::to_world(self.min);
+        if d.x < 0.0 {
+            return 0.0;
+        }
+        2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+    }
 }
 
 /// A flattened node. `count > 0`: a leaf of `count` primitives from `first`. Otherwise an
@@ -53,7 +124,9 @@ pub struct Node {
     min: BoxV,
     max: BoxV,
     first: u32,
-    count: u16,
+    /// As wide as `first`: a leaf of any size keeps all its primitives (a `u16` here once
+    /// dropped all but the count modulo 65,536 of a leaf the SAH could not split).
+    count: u32,
 }
 
 #[derive(Debug, Clone)]
@@ -111,7 +184,7 @@ impl Bvh {
         };
         if !items.is_empty() {
             let n = items.len();
-            bvh.build_range(&mut items, 0, n, 0);
+            bvh.build_range(&mut items, 0, n, 0, median_depth(n));
         }
         bvh.shapes = bvh.order.iter().map(|&i| prims[i as usize].shape).collect();
         bvh
@@ -121,8 +194,16 @@ impl Bvh {
         self.nodes.len()
     }
 
-    /// Builds the subtree of `items[lo..hi]` at `depth`; returns its node index.
-    fn build_range(&mut self, items: &mut [Item], lo: usize, hi: usize, depth: usize) -> usize {
+    /// Builds the subtree of `items[lo..hi]` at `depth` (by median count from `median_from`);
+    /// returns its node index.
+    fn build_range(
+        &mut self,
+        items: &mut [Item],
+        lo: usize,
+        hi: usize,
+        depth: usize,
+        median_from: usize,
+    ) -> usize {
         let mut b = Aabb::EMPTY;
         let mut cb = Aabb::EMPTY;
         for it in &items[lo..hi] {
@@ -145,28 +226,43 @@ impl Bvh {
         } else {
             2
         };
-        let split = if n <= MAX_LEAF {
-            None
-        } else if !(extent[axis] > 0.0) || depth >= MEDIAN_BELOW_DEPTH {
-            // Coincident centroids, or a lopsided tree: halve by count, which bounds the depth
-            // (and so the traversal stack) by log2 of the primitive count.
+        let median = |items: &mut [Item]| {
+            // Halving by count bounds the depth (and so the traversal stack) by log2 of the
+            // primitive count.
             items[lo..hi].select_nth_unstable_by(n / 2, |a, b| {
                 a.centroid[axis].total_cmp(&b.centroid[axis])
             });
             Some(lo + n / 2)
+        };
+        let split = if n <= MAX_LEAF {
+            None
+        } else if !(extent[axis] > 0.0) || depth >= median_from {
+            // Coincident centroids, or a lopsided tree.
+            median(items)
         } else {
-            self.sah_split(&mut items[lo..hi], axis, cb, b.area())
-                .map(|m| lo + m)
+            let area = b.area();
+            let sah = if (area * n as Real).is_finite() {
+                self.sah_split::<Narrow>(&mut items[lo..hi], axis, cb, area)
+            } else {
+                self.sah_split::<Wide>(&mut items[lo..hi], axis, cb, b.area_wide())
+            };
+            match sah {
+                Some(m) => Some(lo + m),
+                // The SAH found no split (a NaN or infinite centroid bound): a leaf only if
+                // it is a small one.
+                None if n <= MAX_LEAF * 4 => None,
+                None => median(items),
+            }
         };
         match split {
             None => {
                 self.nodes[index].first = self.order.len() as u32;
-                self.nodes[index].count = n as u16;
+                self.nodes[index].count = n as u32;
                 self.order.extend(items[lo..hi].iter().map(|it| it.prim));
             }
             Some(mid) => {
-                self.build_range(items, lo, mid, depth + 1);
-                let right = self.build_range(items, mid, hi, depth + 1);
+                self.build_range(items, lo, mid, depth + 1, median_from);
+                let right = self.build_range(items, mid, hi, depth + 1, median_from);
                 self.nodes[index].first = right as u32;
             }
         }
@@ -174,8 +270,15 @@ impl Bvh {
     }
 
     /// Partitions `items` at the cheapest of the binned SAH candidates along `axis`; returns the
-    /// split position, or `None` when a leaf is cheaper (and small enough to be one).
-    fn sah_split(&self, items: &mut [Item], axis: usize, cb: Aabb, area: Real) -> Option<usize> {
+    /// split position, or `None` when a leaf is cheaper (and small enough to be one) or no
+    /// candidate has a finite cost.
+    fn sah_split<P: Precision>(
+        &self,
+        items: &mut [Item],
+        axis: usize,
+        cb: Aabb,
+        area: P::F,
+    ) -> Option<usize> {
         let lo = cb.min[axis];
         let scale = BINS as Real / (cb.max[axis] - lo);
         let bin_of = |c: V3| (((c[axis] - lo) * scale) as usize).min(BINS - 1);
@@ -187,17 +290,17 @@ impl Bvh {
             boxes[k].grow(&it.bounds);
         }
         // Sweep from the right to get the cost of every split plane in one pass each way.
-        let mut right_area = [0.0; BINS];
+        let mut right_area = [P::ZERO; BINS];
         let mut right_count = [0usize; BINS];
         let mut acc = Aabb::EMPTY;
         let mut cnt = 0;
         for k in (1..BINS).rev() {
             acc.grow(&boxes[k]);
             cnt += counts[k];
-            right_area[k] = acc.area();
+            right_area[k] = P::area(&acc);
             right_count[k] = cnt;
         }
-        let mut best = (Real::INFINITY, 0usize);
+        let mut best = (P::INFINITY, 0usize);
         let mut acc = Aabb::EMPTY;
         let mut cnt = 0;
         for k in 1..BINS {
@@ -206,15 +309,20 @@ impl Bvh {
             if cnt == 0 || right_count[k] == 0 {
                 continue;
             }
-            let cost = acc.area() * cnt as Real + right_area[k] * right_count[k] as Real;
+            let cost = P::area(&acc) * P::count(cnt) + right_area[k] * P::count(right_count[k]);
             if cost < best.0 {
                 best = (cost, k);
             }
         }
         let n = items.len();
         // Traversal cost 1 against intersection cost 1 per primitive, relative to the node's area.
-        let split_cost = 0.5 + best.0 / area.max(Real::MIN_POSITIVE);
-        if best.1 == 0 || (split_cost >= n as Real && n <= MAX_LEAF * 4) {
+        let area = if area > P::MIN_POSITIVE {
+            area
+        } else {
+            P::MIN_POSITIVE
+        };
+        let split_cost = P::HALF + best.0 / area;
+        if best.1 == 0 || (split_cost >= P::count(n) && n <= MAX_LEAF * 4) {
             return None;
         }
         let mut mid = 0;
@@ -488,6 +596,38 @@ mod tests {
             serde_json::to_string(&t2).unwrap(),
             spheres.join(",")
         )
+    }
+
+    /// Up to 2^23 primitives the median depth is the fixed 40 (the trees of every scene so far are
+    /// unchanged); past it, it drops so that 40 SAH levels plus the halvings by count to leaves of
+    /// `MAX_LEAF` never outgrow the traversal stack, whatever the count.
+    #[test]
+    fn the_median_depth_keeps_every_tree_inside_the_stack() {
+        use super::{median_depth, MAX_LEAF, MEDIAN_BELOW_DEPTH, STACK};
+        for n in [1, 4, 5, 1000, 1 << 20, 1 << 22, 1 << 23] {
+            assert_eq!(median_depth(n), MEDIAN_BELOW_DEPTH, "{n}");
+        }
+        for n in [
+            1usize,
+            5,
+            1 << 23,
+            (1 << 23) + 1,
+            1 << 26,
+            1 << 32,
+            usize::MAX / 2,
+        ] {
+            // Halving n by count reaches leaves of MAX_LEAF after this many levels.
+            let (mut m, mut levels) = (n, 0);
+            while m > MAX_LEAF {
+                m = m.div_ceil(2);
+                levels += 1;
+            }
+            assert!(
+                median_depth(n) + levels <= STACK - 2,
+                "{n}: {}",
+                median_depth(n)
+            );
+        }
     }
 
     /// The BVH must give exactly the brute-force answer: same primitive, same t, same any-hit.

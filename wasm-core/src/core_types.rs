@@ -14,7 +14,7 @@ use crate::options::{OffsetMethod, TermSwitches, TracerOptions};
 use crate::recorder::{PruneReason, RayKind};
 use crate::scene::ObjectType;
 use crate::session::{CameraInfo, LightInfo, SceneInfo, SceneObject};
-use crate::tree::{HitNode, Node, RefractionNode, Settings, TermsNode};
+use crate::tree::{CandidateNode, HitNode, Node, RefractionNode, Rejected, Settings, TermsNode};
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 use ts_rs::{Config, TS};
@@ -92,6 +92,8 @@ fn declarations() -> Vec<(&'static str, Vec<Decl>)> {
                 decl::<PruneReason>(c),
                 decl::<RefractionNode>(c),
                 decl::<HitNode>(c),
+                decl::<Rejected>(c),
+                decl::<CandidateNode>(c),
                 decl::<TermsNode>(c),
                 decl::<Node>(c),
             ],
@@ -817,16 +819,36 @@ mod tests {
             MinContribution,
             TotalInternalReflection,
             LightBehindSurface,
+            RayBudget,
         ];
         for r in reasons {
             match r {
-                MaxDepth | MinContribution | TotalInternalReflection | LightBehindSurface => {}
+                MaxDepth
+                | MinContribution
+                | TotalInternalReflection
+                | LightBehindSurface
+                | RayBudget => {}
             }
         }
         assert_eq!(
             literals::<PruneReason>(),
             names(reasons.map(PruneReason::name))
         );
+        let rejected = [
+            Rejected::BehindOrigin,
+            Rejected::Farther,
+            Rejected::BeyondLight,
+            Rejected::TooClose,
+        ];
+        for r in rejected {
+            match r {
+                Rejected::BehindOrigin
+                | Rejected::Farther
+                | Rejected::BeyondLight
+                | Rejected::TooClose => {}
+            }
+        }
+        assert_eq!(literals::<Rejected>(), names(rejected.map(Rejected::name)));
         use ObjectType as O;
         let types = [O::Sphere, O::Plane, O::Triangle, O::Mesh, O::Box];
         for t in types {

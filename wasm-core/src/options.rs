@@ -1,14 +1,33 @@
 //! Render settings: the lecture's stopping conditions (`max_depth`, `min_contribution`), the ray
-//! origin offset (`epsilon` and the method), and switches that turn each shading term off.
+//! budget (`max_rays_per_pixel`, `max_rays_per_frame`), the ray origin offset (`epsilon` and the
+//! method), and switches that turn each shading term off.
 
-use crate::real::Real;
+use crate::real::{max_elem, Real};
 use crate::scene::reader::{join, Reader};
+use crate::scene::Material;
 use serde::Serialize;
 use serde_json::Value;
 
 /// The deepest recursion a scene may ask for. Each level can double the rays of a pixel, so an
 /// unbounded depth (say 10^9) would hang; 64 is far past any visible change in 8-bit colour.
 pub const MAX_DEPTH_LIMIT: u64 = 64;
+
+/// The default ray budget of a pixel: rays of every kind, the primary one included. The heaviest
+/// pixel of any lesson or benchmark scene casts 59, so no lesson comes near it; a scene whose rays
+/// double at every bounce (weights that do not decay) would need up to ~2^65 at `max_depth` 64.
+/// A pixel that spends it (a few ms of one core) still has a tree the page can draw: its 5,000
+/// rays and the ones it did not cast fit in the page's bounds (`render::page_tree`: 20,000 nodes,
+/// 8 MB of JSON), so its tree shows where the budget ran out.
+pub const DEFAULT_MAX_RAYS_PER_PIXEL: u32 = 5_000;
+/// The largest per-pixel budget a scene may ask for (minutes of one core for one pixel).
+pub const MAX_RAYS_PER_PIXEL_LIMIT: u64 = 1_000_000_000;
+/// The default ray budget of a frame, shared out evenly: a pixel of a W×H image may cast at most
+/// `max_rays_per_frame / (W·H)` rays (and at most `max_rays_per_pixel`). At the largest image
+/// (4096², 16.8 M pixels) that is still 238 rays, four times what the heaviest benchmark pixel
+/// needs; below 894×894 pixels the per-pixel budget is the smaller one.
+pub const DEFAULT_MAX_RAYS_PER_FRAME: u64 = 4_000_000_000;
+/// The largest frame budget a scene may ask for.
+pub const MAX_RAYS_PER_FRAME_LIMIT: u64 = 1_000_000_000_000_000;
 
 /// How a secondary ray's origin is moved off the surface it leaves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -72,6 +91,10 @@ pub struct RenderOptions {
     pub epsilon: Real,
     pub offset: OffsetMethod,
     pub terms: TermSwitches,
+    /// Rays a pixel may cast, every kind counted, the primary ray included (see `pixel_budget`).
+    pub max_rays_per_pixel: u32,
+    /// Rays a frame may cast, shared out evenly over its pixels (see `pixel_budget`).
+    pub max_rays_per_frame: u64,
 }
 
 impl Default for RenderOptions {
@@ -82,6 +105,8 @@ impl Default for RenderOptions {
             epsilon: 1e-4,
             offset: OffsetMethod::Robust,
             terms: TermSwitches::default(),
+            max_rays_per_pixel: DEFAULT_MAX_RAYS_PER_PIXEL,
+            max_rays_per_frame: DEFAULT_MAX_RAYS_PER_FRAME,
         }
     }
 }
@@ -92,6 +117,8 @@ const RENDER_FIELDS: &[&str] = &[
     "epsilon",
     "offset",
     "terms",
+    "max_rays_per_pixel",
+    "max_rays_per_frame",
 ];
 const TERM_FIELDS: &[&str] = &[
     "emission",
@@ -140,6 +167,18 @@ impl RenderOptions {
                 None => {}
             }
         }
+        if let Some(x) = map.get("max_rays_per_pixel") {
+            let p = join(path, "max_rays_per_pixel");
+            if let Some(n) = reader.integer_in(x, &p, 1, MAX_RAYS_PER_PIXEL_LIMIT) {
+                self.max_rays_per_pixel = n as u32;
+            }
+        }
+        if let Some(x) = map.get("max_rays_per_frame") {
+            let p = join(path, "max_rays_per_frame");
+            if let Some(n) = reader.integer_in(x, &p, 1, MAX_RAYS_PER_FRAME_LIMIT) {
+                self.max_rays_per_frame = n;
+            }
+        }
         if let Some(t) = map.get("terms") {
             let p = join(path, "terms");
             if let Some(tm) = reader.object(t, &p, TERM_FIELDS) {
@@ -162,6 +201,95 @@ impl RenderOptions {
             }
         }
     }
+
+    /// The ray budget of each pixel of an image of `pixels` pixels: `max_rays_per_pixel`, or the
+    /// pixel's even share of `max_rays_per_frame` when that is smaller, and never below 1 (the
+    /// primary ray is always cast). The same for every pixel of the image, whatever the tiles or
+    /// threads, so a pixel's colour and tree do not depend on how the frame was cut up; and a
+    /// frame never casts more than `max_rays_per_frame` rays (or one per pixel, if that is more).
+    pub fn pixel_budget(&self, pixels: u64) -> u32 {
+        let share = self.max_rays_per_frame / pixels.max(1);
+        share.clamp(1, self.max_rays_per_pixel as u64) as u32
+    }
+}
+
+/// The most rays one pixel could need with these settings if every ray hit a material with
+/// specular `ks` and transmission `kt` (largest channels) under `lights` lights: each child kept
+/// while its weight's largest channel stays at or above `min_contribution` and its depth at most
+/// `max_depth`, every hit casting one shadow ray per light. At most 2^65·(1 + lights).
+pub fn worst_pixel_rays(opts: &RenderOptions, ks: Real, kt: Real, lights: usize) -> f64 {
+    let shadows = if opts.terms.shadows {
+        lights as f64
+    } else {
+        0.0
+    };
+    let ks = if opts.terms.reflection {
+        ks as f64
+    } else {
+        0.0
+    };
+    let kt = if opts.terms.transmission {
+        kt as f64
+    } else {
+        0.0
+    };
+    let c = opts.min_contribution as f64;
+    // Rays at depth k with i reflections and k − i transmissions: C(k, i) of them, each of weight
+    // ks^i · kt^(k−i), cast when that weight is at least min_contribution.
+    let mut rays = 0.0;
+    let mut binom = vec![1.0f64];
+    for k in 0..=opts.max_depth as usize {
+        for (i, b) in binom.iter().enumerate() {
+            let w = ks.powi(i as i32) * kt.powi((k - i) as i32);
+            if k == 0 || (w > 0.0 && w >= c) {
+                rays += b;
+            }
+        }
+        let mut next = vec![1.0f64; binom.len() + 1];
+        for i in 1..binom.len() {
+            next[i] = binom[i - 1] + binom[i];
+        }
+        binom = next;
+    }
+    rays * (1.0 + shadows)
+}
+
+/// `validate`'s warning for a scene that can grow exponentially: each used material that both
+/// reflects and transmits (so each of its hits casts two children) and whose weights do not decay
+/// fast enough for `min_contribution` to stop the recursion before a pixel needs more rays than
+/// its budget (`pixels`: the scene camera's image size, when it read).
+#[allow(clippy::too_many_arguments)]
+pub fn warn_growth(
+    reader: &mut Reader,
+    opts: &RenderOptions,
+    materials: &[Material],
+    names: &[String],
+    used: &[bool],
+    lights: usize,
+    pixels: Option<u64>,
+) {
+    let budget = opts.pixel_budget(pixels.unwrap_or(1));
+    for (i, m) in materials.iter().enumerate() {
+        let (ks, kt) = (max_elem(m.specular), max_elem(m.transmission));
+        if !(used.get(i).copied().unwrap_or(false) && ks > 0.0 && kt > 0.0) {
+            continue;
+        }
+        let worst = worst_pixel_rays(opts, ks, kt, lights);
+        if worst > budget as f64 {
+            reader.warn(
+                join("materials", &names[i]),
+                format!(
+                    "reflects (specular {}) and transmits (transmission {}), and its weights do \
+                     not decay below min_contribution ({}) before max_depth ({}): this scene's \
+                     rays double at every bounce, up to {:.2e} rays for one pixel; each pixel \
+                     stops at its ray budget of {budget} rays (render.max_rays_per_pixel, or its \
+                     share of render.max_rays_per_frame) and keeps the colour it has (pruned: \
+                     ray_budget)",
+                    ks, kt, opts.min_contribution, opts.max_depth, worst
+                ),
+            );
+        }
+    }
 }
 
 /// `set_options`' argument: every field optional; an absent one keeps the scene's value.
@@ -177,6 +305,9 @@ pub(crate) struct TracerOptions {
     pub offset: Option<OffsetMethod>,
     #[ts(optional, type = "Partial<TermSwitches>")]
     pub terms: Option<TermSwitches>,
+    pub max_rays_per_pixel: Option<u32>,
+    #[ts(as = "Option<f64>")]
+    pub max_rays_per_frame: Option<u64>,
 }
 
 /// Parses an override set (`{"max_depth": 2, "terms": {"shadows": false}}`) on top of `base`.
@@ -225,6 +356,8 @@ mod tests {
             epsilon: Some(1e-3),
             offset: Some(OffsetMethod::Fixed),
             terms: Some(TermSwitches::default()),
+            max_rays_per_pixel: Some(10),
+            max_rays_per_frame: Some(1000),
         };
         assert_eq!(
             keys(serde_json::to_value(all).unwrap()),

@@ -38,6 +38,9 @@ pub enum PruneReason {
     TotalInternalReflection,
     /// A shadow ray not cast because the light is behind the surface (N·L ≤ 0).
     LightBehindSurface,
+    /// A ray not cast because its pixel had cast its whole ray budget
+    /// (`render.max_rays_per_pixel`, or its share of `render.max_rays_per_frame`).
+    RayBudget,
 }
 
 impl PruneReason {
@@ -47,6 +50,7 @@ impl PruneReason {
             PruneReason::MinContribution => "min_contribution",
             PruneReason::TotalInternalReflection => "total_internal_reflection",
             PruneReason::LightBehindSurface => "light_behind_surface",
+            PruneReason::RayBudget => "ray_budget",
         }
     }
 }
@@ -85,7 +89,8 @@ pub struct HitEvent {
     pub refraction: Option<Refraction>,
 }
 
-/// A shadow ray toward one light, cast or not.
+/// A shadow ray toward one light, cast or not (`pruned`: the light is behind the surface, or the
+/// pixel's ray budget is spent).
 #[derive(Debug, Clone, Copy)]
 pub struct ShadowEvent {
     pub light: usize,

@@ -9,7 +9,7 @@ use crate::scene::Scene;
 use crate::self_hit::SelfHitRecorder;
 use crate::stats::RayCounts;
 use crate::tracer::Tracer;
-use crate::tree::{Node, Settings, TreeRecorder};
+use crate::tree::{Node, Settings, TreeRecorder, MAX_TREE_NODES};
 
 /// The 8-bit value of a colour channel: clamp to [0, 1], scale by 255, round to nearest.
 /// NaN (which the tracer should never produce) maps to 0 rather than poisoning the image.
@@ -98,17 +98,59 @@ pub fn render_image(
     (pixels, total)
 }
 
-/// The ray tree of pixel (x, y), recorded from the same `get_color` the render uses. The root
-/// carries the pixel's 8-bit value as the render computes it.
+/// The ray tree of pixel (x, y), recorded from the same `get_color` the render uses, of at most
+/// `MAX_TREE_NODES` nodes. The root carries the pixel's 8-bit value as the render computes it.
 pub fn trace_tree(scene: &Scene, opts: &RenderOptions, camera: &Camera, x: u32, y: u32) -> Node {
+    trace_tree_capped(scene, opts, camera, (x, y), MAX_TREE_NODES)
+}
+
+/// The most bytes of JSON in a tree the page is given (it refuses more than 8 MiB).
+pub const MAX_TREE_JSON_BYTES: usize = 8_000_000;
+
+/// The tree of pixel (x, y) as the page is given it, and its JSON: at most `MAX_TREE_NODES`
+/// nodes and `MAX_TREE_JSON_BYTES` of JSON. A tree past either is recorded again with room for
+/// fewer nodes (each try traces the pixel in full, so the colour never changes), so it is cut
+/// where the page can still draw it and its root says `truncated`.
+pub fn page_tree(
+    scene: &Scene,
+    opts: &RenderOptions,
+    camera: &Camera,
+    (x, y): (u32, u32),
+) -> (Node, String) {
+    let mut max_nodes = MAX_TREE_NODES;
+    loop {
+        let tree = trace_tree_capped(scene, opts, camera, (x, y), max_nodes);
+        // Serialising numbers, strings and vectors of them cannot fail.
+        let json = serde_json::to_string(&tree).unwrap_or_default();
+        if json.len() <= MAX_TREE_JSON_BYTES || max_nodes == 1 {
+            return (tree, json);
+        }
+        let nodes = tree.walk().len();
+        let fit = nodes as f64 * MAX_TREE_JSON_BYTES as f64 / json.len() as f64;
+        max_nodes = ((fit * 0.95) as usize).clamp(1, max_nodes - 1);
+    }
+}
+
+/// `trace_tree` recording at most `max_nodes` nodes (the pixel is traced in full regardless).
+pub fn trace_tree_capped(
+    scene: &Scene,
+    opts: &RenderOptions,
+    camera: &Camera,
+    (x, y): (u32, u32),
+    max_nodes: usize,
+) -> Node {
     let tracer = Tracer::new(scene, opts);
     let mut counts = RayCounts::default();
-    let mut rec = TreeRecorder::new(scene);
+    let mut rec = TreeRecorder::with_max_nodes(scene, max_nodes);
     let c = tracer.pixel(camera, x, y, &mut rec, &mut counts);
     let mut root = rec.into_root();
     root.pixel = Some([x, y]);
     root.rgb8 = Some(rgb8(c));
     root.settings = Some(Settings::from(opts));
+    root.rays_cast = Some(counts.total());
+    let pixels = camera.spec.width as u64 * camera.spec.height as u64;
+    root.ray_budget = Some(opts.pixel_budget(pixels));
+    root.budget_spent = Some(counts.budget_pixels > 0);
     root
 }
 

@@ -4,7 +4,7 @@
 use crate::camera::{Camera, CameraSpec};
 use crate::diagnostics::{Diagnostic, Report};
 use crate::options::{apply_overrides, RenderOptions, TermSwitches};
-use crate::render::{render_tile, self_hit_mask, trace_tree};
+use crate::render::{page_tree, render_tile, self_hit_mask};
 use crate::scene::parse_camera;
 use crate::scene::{load, ObjectInfo, ObjectType, Scene};
 use crate::stats::RayCounts;
@@ -106,8 +106,14 @@ impl Session {
         (x, y, w.min(self.width() - x), h.min(self.height() - y))
     }
 
-    /// The ray tree of a pixel, or an error naming the coordinate that is out of range.
+    /// The ray tree of a pixel as the page is given it (`render::page_tree`: at most 20,000
+    /// nodes and 8 MB of JSON), or an error naming the coordinate that is out of range.
     pub fn trace_pixel(&self, x: u32, y: u32) -> Result<Node, Diagnostic> {
+        self.trace_pixel_json(x, y).map(|(node, _)| node)
+    }
+
+    /// `trace_pixel` with the tree's JSON.
+    pub fn trace_pixel_json(&self, x: u32, y: u32) -> Result<(Node, String), Diagnostic> {
         if x >= self.width() {
             return Err(Diagnostic::new(
                 "pixel.x",
@@ -120,7 +126,7 @@ impl Session {
                 format!("must be below the image height {}", self.height()),
             ));
         }
-        Ok(trace_tree(&self.scene, &self.options, &self.camera, x, y))
+        Ok(page_tree(&self.scene, &self.options, &self.camera, (x, y)))
     }
 
     /// What a view needs to draw the scene and project points as the tracer does.

@@ -16,6 +16,12 @@
 //! - `cast_child`, for the reflected then the transmitted child: the stop test, the recursive
 //!   `get_color` from the offset origin, and the weighting by the child's coefficient.
 //!
+//! Every ray a pixel casts, of any kind, takes one ray from the pixel's budget
+//! (`RenderOptions::pixel_budget`); once it is spent, the shadow rays and children still to come
+//! are not cast (pruned `ray_budget`: a shadow ray's light then adds nothing, a child's colour is
+//! zero) and the pixel keeps the colour it has. The evaluation order is fixed, so a pixel always
+//! spends its budget on the same rays: its colour and its tree do not depend on anything else.
+//!
 //! The phases are `#[inline(always)]`: the render compiles to one function per recorder, as if
 //! they were written out in `get_color`.
 
@@ -34,7 +40,31 @@ use crate::stats::RayCounts;
 
 /// A shadow ray stops this fraction short of its light, so a surface right at the light's
 /// position cannot block it (pbrt's `ShadowEpsilon`, relative to the distance).
-const SHADOW_STOP_SHORT: Real = 1e-4;
+pub const SHADOW_STOP_SHORT: Real = 1e-4;
+
+/// The length of `v` and `v` made unit length: `v.length()` and `v / length`, bit for bit, for
+/// every distance whose square f32 can hold (below 1.8e19); past that (a light 2e19 or 1e30
+/// away), `v` is scaled by its largest component first, so the light keeps its direction and a
+/// finite distance (infinite only past f32's range, 3.4e38).
+#[inline(always)]
+pub fn length_and_unit(v: V3) -> (Real, V3) {
+    let len = v.length();
+    if len < Real::INFINITY {
+        (len, v / len)
+    } else {
+        scaled_length_and_unit(v)
+    }
+}
+
+/// `length_and_unit` for a vector whose squared length overflows.
+#[cold]
+#[inline(never)]
+fn scaled_length_and_unit(v: V3) -> (Real, V3) {
+    let m = max_elem(v.abs());
+    let s = v / m;
+    let ls = s.length();
+    (m * ls, s / ls)
+}
 
 pub struct Tracer<'a> {
     pub scene: &'a Scene,
@@ -94,7 +124,9 @@ impl<'a> Tracer<'a> {
         }
     }
 
-    /// The colour of pixel (x, y) seen by `camera`, unclamped.
+    /// The colour of pixel (x, y) seen by `camera`, unclamped, within the pixel's ray budget
+    /// (`RenderOptions::pixel_budget` of the camera's image); `counts.budget_pixels` counts it
+    /// if it spent the budget.
     #[inline]
     pub fn pixel<R: Recorder>(
         &self,
@@ -106,11 +138,16 @@ impl<'a> Tracer<'a> {
     ) -> V3 {
         let ray = camera.primary_ray(x, y);
         counts.primary += 1;
-        self.get_color(&ray, RayKind::Primary, 0, V3::ONE, None, rec, counts)
+        let pixels = camera.spec.width as u64 * camera.spec.height as u64;
+        counts.begin_pixel(self.opts.pixel_budget(pixels));
+        let c = self.get_color(&ray, RayKind::Primary, 0, V3::ONE, None, rec, counts);
+        counts.end_pixel();
+        c
     }
 
     /// The colour of `ray`, a ray of kind `kind` at recursion depth `depth` (0 for a primary ray)
-    /// whose colour will be scaled by `weight` on its way to the pixel.
+    /// whose colour will be scaled by `weight` on its way to the pixel. Its secondary rays take
+    /// from the budget `pixel` set in `counts` (unlimited outside `pixel`).
     #[allow(clippy::too_many_arguments)]
     pub fn get_color<R: Recorder>(
         &self,
@@ -265,9 +302,7 @@ impl<'a> Tracer<'a> {
         }
         let (n, v) = (at.n, -at.d);
         for (i, light) in scene.lights.iter().enumerate() {
-            let to_light = light.position - at.p;
-            let dist = to_light.length();
-            let l = to_light / dist;
+            let (dist, l) = length_and_unit(light.position - at.p);
             let n_dot_l = n.dot(l);
             if !(n_dot_l > 0.0) {
                 // The light is behind the surface: no diffuse or specular from it, no ray needed.
@@ -308,7 +343,8 @@ impl<'a> Tracer<'a> {
     }
 
     /// Is light `i` visible from the hit? Casts the shadow ray from the front origin toward the
-    /// light, stopping `SHADOW_STOP_SHORT` of its distance short of it, and records it.
+    /// light, stopping `SHADOW_STOP_SHORT` of its distance short of it, and records it. With the
+    /// pixel's ray budget spent it casts nothing and the light is not seen (pruned `ray_budget`).
     #[inline(always)]
     fn cast_shadow_ray<R: Recorder>(
         &self,
@@ -321,12 +357,24 @@ impl<'a> Tracer<'a> {
     ) -> bool {
         let scene = self.scene;
         let origin = at.front_origin;
-        let to = light.position - origin;
-        let s_dist = to.length();
-        let s_ray = Ray {
-            origin,
-            dir: to / s_dist,
-        };
+        let (s_dist, dir) = length_and_unit(light.position - origin);
+        let s_ray = Ray { origin, dir };
+        if !counts.take_ray() {
+            if R::ENABLED {
+                rec.shadow(&ShadowEvent {
+                    light: i,
+                    depth,
+                    origin,
+                    dir,
+                    spawn: at.spawn,
+                    light_distance: s_dist,
+                    blocker: None,
+                    arriving: V3::ZERO,
+                    pruned: Some(PruneReason::RayBudget),
+                });
+            }
+            return false;
+        }
         let t_max = s_dist * (1.0 - SHADOW_STOP_SHORT);
         counts.shadow += 1;
         if R::ENABLED {
@@ -352,8 +400,9 @@ impl<'a> Tracer<'a> {
     }
 
     /// The recursive term of one child of a ray at `depth` with weight `weight`: pruned (and
-    /// recorded) under total internal reflection, at `max_depth` or below `min_contribution`;
-    /// otherwise `k · get_color(child, depth + 1, weight · k)`. Zero when pruned.
+    /// recorded) under total internal reflection, at `max_depth`, below `min_contribution` or
+    /// with the pixel's ray budget spent; otherwise `k · get_color(child, depth + 1, weight · k)`.
+    /// Zero when pruned.
     #[inline(always)]
     fn cast_child<R: Recorder>(
         &self,
@@ -367,7 +416,7 @@ impl<'a> Tracer<'a> {
         let w = weight * child.k;
         let reason = match child.dir {
             None => Some(PruneReason::TotalInternalReflection),
-            Some(_) => self.stop_reason(depth, w),
+            Some(_) => self.stop_reason(depth, w, counts),
         };
         match (reason, child.dir) {
             (None, Some(dir)) => {
@@ -400,13 +449,15 @@ impl<'a> Tracer<'a> {
     }
 
     /// Why a child of a ray at `depth` with weight `w` is not cast, if it is not: the lecture's
-    /// two stopping conditions.
+    /// two stopping conditions, then the pixel's ray budget (a child that passes takes its ray).
     #[inline]
-    fn stop_reason(&self, depth: u32, w: V3) -> Option<PruneReason> {
+    fn stop_reason(&self, depth: u32, w: V3, counts: &mut RayCounts) -> Option<PruneReason> {
         if depth >= self.opts.max_depth {
             Some(PruneReason::MaxDepth)
         } else if max_elem(w) < self.opts.min_contribution {
             Some(PruneReason::MinContribution)
+        } else if !counts.take_ray() {
+            Some(PruneReason::RayBudget)
         } else {
             None
         }

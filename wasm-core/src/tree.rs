@@ -1,16 +1,38 @@
 //! The inspector's recorder: builds a pixel's ray tree, in world coordinates, as the tracer
 //! evaluates it. The JSON it serialises to is documented in `docs/ray-tree.md`.
+//!
+//! Besides the computation itself it records, for each ray it records, the other surfaces the
+//! ray crosses (`candidates`): a brute-force pass over the scene's primitives in f64, made here
+//! and only here, so the render (`NoRecorder`) is untouched by it.
 
-use crate::geometry::GeomHit;
+use crate::geometry::{GeomHit, Shape};
 use crate::options::RenderOptions;
-use crate::real::{to_world, Real, V3};
+use crate::real::{to_world, Real, WorldV3, V3};
 use crate::recorder::{HitEvent, PrunedEvent, RayEvent, Recorder, ShadowEvent, Spawn, Terms};
 use crate::scene::Scene;
 use crate::self_hit::is_self_hit;
+use crate::tracer::SHADOW_STOP_SHORT;
 use serde::Serialize;
 
-/// A tree larger than this stops recording (the render is unaffected); the root says so.
-pub const MAX_TREE_NODES: usize = 200_000;
+/// The most nodes a tree records: past it the tree stops recording (the pixel's colour is
+/// unaffected), the nodes that lost children say `truncated`, and the root says how many nodes
+/// were left out. The page draws every node of a tree it is given, and this many it can draw;
+/// the CLI prints the same tree.
+pub const MAX_TREE_NODES: usize = 20_000;
+
+/// The most candidate hits recorded on one ray (the nearest in front of its origin first).
+pub const MAX_CANDIDATES: usize = 16;
+
+/// The most candidates one tree records, over all its rays: every ray of a lesson's trees (a few
+/// hundred at most) has them; in a tree of thousands of rays, the first ones recorded. It keeps
+/// a tree of `MAX_TREE_NODES` nodes within about 16 MB of JSON.
+pub const MAX_TREE_CANDIDATES: usize = 4096;
+
+/// The most ray–primitive tests one tree spends finding candidates (each recorded ray tests
+/// every primitive of the scene once): all of a lesson's rays, the first few in a mesh of a
+/// million triangles. A ray recorded after the tests or `MAX_TREE_CANDIDATES` are spent has no
+/// `candidates` field.
+pub const CANDIDATE_TESTS: usize = 1 << 22;
 
 type P3 = [f64; 3];
 
@@ -63,6 +85,53 @@ pub struct HitNode {
     pub self_hit: bool,
 }
 
+/// Why the closest-hit search did not take a candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename_all = "snake_case"))]
+pub enum Rejected {
+    /// At `t ≤ 0`: behind the ray's origin (or on it), as the surface a secondary ray leaves is.
+    BehindOrigin,
+    /// Farther along the ray than its closest hit (for a shadow ray, than its blocker).
+    Farther,
+    /// A shadow ray's: past the point where it stops, just short of its light.
+    BeyondLight,
+    /// In front of the origin and nearer than the closest hit, yet not found by the search in the
+    /// tracer's precision: within the rounding error of the ray's start (what the conservative
+    /// `t > 0` test of the robust offset rejects), or a grazing crossing that rounds to a miss.
+    TooClose,
+}
+
+impl Rejected {
+    pub fn name(self) -> &'static str {
+        match self {
+            Rejected::BehindOrigin => "behind_origin",
+            Rejected::Farther => "farther",
+            Rejected::BeyondLight => "beyond_light",
+            Rejected::TooClose => "too_close",
+        }
+    }
+}
+
+/// Another surface a ray crosses, besides its closest hit: where, which object, and why the
+/// closest-hit search did not return it.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(rename = "Candidate"))]
+pub struct CandidateNode {
+    /// The ray parameter (distance along the unit direction; negative behind the origin).
+    pub t: f64,
+    #[cfg_attr(test, ts(as = "crate::core_types::Vec3"))]
+    pub point: P3,
+    pub object: usize,
+    #[cfg_attr(test, ts(as = "crate::scene::ObjectType"))]
+    pub object_type: &'static str,
+    pub triangle: Option<u32>,
+    pub material: String,
+    /// The ray crosses the surface from its front (outward) side there.
+    pub entering: bool,
+    #[cfg_attr(test, ts(as = "Rejected"))]
+    pub rejected: &'static str,
+}
+
 /// The amounts that add up to a node's `color`.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 #[cfg_attr(test, derive(ts_rs::TS), ts(rename = "Terms"))]
@@ -90,6 +159,12 @@ pub struct Settings {
     pub epsilon: f64,
     #[cfg_attr(test, ts(as = "crate::options::OffsetMethod"))]
     pub offset: &'static str,
+    /// Rays a pixel may cast (docs/scene-format.md, `render`).
+    #[cfg_attr(test, ts(optional, as = "Option<u32>"))]
+    pub max_rays_per_pixel: u32,
+    /// Rays a frame may cast, shared out evenly over its pixels.
+    #[cfg_attr(test, ts(optional, as = "Option<f64>"))]
+    pub max_rays_per_frame: u64,
 }
 
 /// One ray of a pixel's tree (docs/ray-tree.md).
@@ -119,6 +194,15 @@ pub struct Node {
     #[cfg_attr(test, ts(as = "Option<crate::recorder::PruneReason>"))]
     pub pruned: Option<&'static str>,
     pub children: Vec<Node>,
+    /// Cast rays only: the other surfaces the ray crosses (in front of its origin and behind it),
+    /// sorted by `t`, at most 16; absent when not computed (a tree records at most 4,096).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
+    pub candidates: Option<Vec<CandidateNode>>,
+    /// How many crossings `candidates` left out (the ones farthest from the origin).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
+    pub candidates_left_off: Option<usize>,
     /// Shadow rays only: the light's index in the scene's `lights`.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[cfg_attr(test, ts(optional))]
@@ -145,10 +229,29 @@ pub struct Node {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[cfg_attr(test, ts(optional))]
     pub settings: Option<Settings>,
-    /// Root only: the tree stopped recording at `MAX_TREE_NODES` nodes (the pixel is unaffected).
+    /// The tree stopped recording at 20,000 nodes (the pixel is unaffected): on the root, the
+    /// tree is incomplete; on another node, some of its children were not recorded.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[cfg_attr(test, ts(optional))]
     pub truncated: Option<bool>,
+    /// Root only, on a truncated tree: the nodes traced but not recorded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional, as = "Option<f64>"))]
+    pub omitted: Option<u64>,
+    /// Root only: the rays the pixel cast, every kind (pruned nodes are rays not cast).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional, as = "Option<f64>"))]
+    pub rays_cast: Option<u64>,
+    /// Root only: the pixel's ray budget; once it is spent the rays still to come are pruned
+    /// `ray_budget`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
+    pub ray_budget: Option<u32>,
+    /// Root only: the pixel spent its budget (some ray was pruned `ray_budget`, whether or not
+    /// the tree had room to record it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(test, ts(optional))]
+    pub budget_spent: Option<bool>,
 }
 
 impl Node {
@@ -169,35 +272,60 @@ impl Settings {
             min_contribution: num(opts.min_contribution),
             epsilon: num(opts.epsilon),
             offset: opts.offset.name(),
+            max_rays_per_pixel: opts.max_rays_per_pixel,
+            max_rays_per_frame: opts.max_rays_per_frame,
         }
     }
 }
 
+/// A ray being recorded: its node and what its candidates are computed from.
+struct Open {
+    node: Node,
+    /// Local frame.
+    origin: V3,
+    dir: V3,
+    /// Where the ray started (None for the primary).
+    spawn: Option<Spawn>,
+    /// Its closest hit: the primitive and `t`.
+    hit: Option<(u32, Real)>,
+}
+
 pub struct TreeRecorder<'a> {
     scene: &'a Scene,
-    stack: Vec<Node>,
-    /// Where each ray on `stack` started (None for the primary).
-    spawns: Vec<Option<Spawn>>,
-    /// The weight of each ray on `stack`.
-    weights: Vec<V3>,
+    stack: Vec<Open>,
     root: Option<Node>,
+    max_nodes: usize,
     nodes: usize,
-    /// Depth of nested rays not recorded because the tree reached `MAX_TREE_NODES`.
+    /// Depth of nested rays not recorded because the tree reached `max_nodes`.
     skipping: usize,
     truncated: bool,
+    /// Nodes traced but not recorded.
+    omitted: u64,
+    /// Ray–primitive tests left for candidates.
+    candidate_tests: usize,
+    /// Candidates the tree may still record.
+    candidates_left: usize,
 }
 
 impl<'a> TreeRecorder<'a> {
+    /// A recorder of at most `MAX_TREE_NODES` nodes.
     pub fn new(scene: &'a Scene) -> Self {
+        Self::with_max_nodes(scene, MAX_TREE_NODES)
+    }
+
+    /// A recorder of at most `max_nodes` nodes (at least the root).
+    pub fn with_max_nodes(scene: &'a Scene, max_nodes: usize) -> Self {
         TreeRecorder {
             scene,
             stack: Vec::new(),
-            spawns: Vec::new(),
-            weights: Vec::new(),
             root: None,
+            max_nodes: max_nodes.max(1),
             nodes: 0,
             skipping: 0,
             truncated: false,
+            omitted: 0,
+            candidate_tests: CANDIDATE_TESTS,
+            candidates_left: MAX_TREE_CANDIDATES,
         }
     }
 
@@ -206,6 +334,7 @@ impl<'a> TreeRecorder<'a> {
         let mut root = self.root.expect("a ray was traced");
         if self.truncated {
             root.truncated = Some(true);
+            root.omitted = Some(self.omitted);
         }
         root
     }
@@ -250,6 +379,8 @@ impl<'a> TreeRecorder<'a> {
             terms: None,
             pruned: None,
             children: Vec::new(),
+            candidates: None,
+            candidates_left_off: None,
             light: None,
             blocked: None,
             light_position: None,
@@ -258,6 +389,10 @@ impl<'a> TreeRecorder<'a> {
             rgb8: None,
             settings: None,
             truncated: None,
+            omitted: None,
+            rays_cast: None,
+            ray_budget: None,
+            budget_spent: None,
         }
     }
 
@@ -292,18 +427,170 @@ impl<'a> TreeRecorder<'a> {
     /// Adds a finished leaf or subtree under the current ray.
     fn attach(&mut self, node: Node) {
         match self.stack.last_mut() {
-            Some(parent) => parent.children.push(node),
+            Some(parent) => parent.node.children.push(node),
             None => self.root = Some(node),
         }
     }
 
-    fn full(&mut self) -> bool {
-        if self.nodes >= MAX_TREE_NODES {
-            self.truncated = true;
+    /// Counts a node about to be recorded; false (and the node is counted as omitted, its parent
+    /// marked `truncated`) when the tree is full.
+    fn room(&mut self) -> bool {
+        if self.nodes < self.max_nodes {
+            self.nodes += 1;
             return true;
         }
-        self.nodes += 1;
+        self.truncated = true;
+        self.omitted += 1;
+        if let Some(parent) = self.stack.last_mut() {
+            parent.node.truncated = Some(true);
+        }
         false
+    }
+
+    /// The candidates of a ray from `origin` along `dir` (local frame) whose closest hit is `hit`
+    /// (primitive, t), searched up to `t_limit`; `None` when the tree's tests are spent.
+    fn candidates(
+        &mut self,
+        origin: V3,
+        dir: V3,
+        hit: Option<(u32, Real)>,
+        t_limit: Option<Real>,
+    ) -> Option<(Vec<CandidateNode>, usize)> {
+        let prims = &self.scene.prims;
+        if prims.len() > self.candidate_tests || self.candidates_left == 0 {
+            self.candidate_tests = 0;
+            return None;
+        }
+        self.candidate_tests -= prims.len();
+        let (o, d) = (to_world(origin), to_world(dir));
+        // Every crossing of the ray's line with a primitive: (t, primitive, entering).
+        let mut all: Vec<(f64, u32, bool)> = Vec::new();
+        for (i, p) in prims.iter().enumerate() {
+            crossings(&p.shape, o, d, |t, entering| {
+                all.push((t, i as u32, entering))
+            });
+        }
+        // The closest hit itself is not a candidate: of its primitive's crossings, the one
+        // nearest the hit's t.
+        if let Some((prim, t_hit)) = hit {
+            let t_hit = t_hit as f64;
+            let own = all
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.1 == prim)
+                .min_by(|a, b| (a.1 .0 - t_hit).abs().total_cmp(&(b.1 .0 - t_hit).abs()))
+                .map(|(k, _)| k);
+            if let Some(k) = own {
+                all.swap_remove(k);
+            }
+        }
+        // Keep the nearest in front of the origin, then the nearest behind it.
+        all.sort_by(|a, b| {
+            let key = |t: f64| if t > 0.0 { (0, t) } else { (1, -t) };
+            let (ka, kb) = (key(a.0), key(b.0));
+            ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+        });
+        let keep = MAX_CANDIDATES.min(self.candidates_left);
+        let left_off = all.len().saturating_sub(keep);
+        all.truncate(keep);
+        self.candidates_left -= all.len();
+        all.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let t_hit = hit.map(|h| h.1 as f64);
+        let list = all
+            .into_iter()
+            .map(|(t, prim, entering)| {
+                let rejected = if !(t > 0.0) {
+                    Rejected::BehindOrigin
+                } else if t_limit.is_some_and(|l| t >= l as f64) {
+                    Rejected::BeyondLight
+                } else if t_hit.is_some_and(|h| t >= h) {
+                    Rejected::Farther
+                } else {
+                    Rejected::TooClose
+                };
+                let p = &self.scene.prims[prim as usize];
+                let obj = &self.scene.objects[p.object as usize];
+                CandidateNode {
+                    t: num(t as Real),
+                    point: (self.scene.origin + o + d * t).to_array(),
+                    object: p.object as usize,
+                    object_type: obj.kind.name(),
+                    triangle: (p.triangle != u32::MAX).then_some(p.triangle),
+                    material: self.scene.material_names[obj.material as usize].clone(),
+                    entering,
+                    rejected: rejected.name(),
+                }
+            })
+            .collect();
+        Some((list, left_off))
+    }
+
+    /// Finds the candidates of the current ray (hit `hit`) and puts them on its node.
+    fn add_candidates(&mut self, origin: V3, dir: V3, hit: Option<(u32, Real)>) {
+        let found = self.candidates(origin, dir, hit, None);
+        if let (Some((list, left_off)), Some(top)) = (found, self.stack.last_mut()) {
+            top.node.candidates = Some(list);
+            top.node.candidates_left_off = (left_off > 0).then_some(left_off);
+        }
+    }
+}
+
+/// Calls `f(t, entering)` for each point where the line `o + t·d` (any t) crosses `shape`, in f64:
+/// both crossings of a sphere (once where it only touches), one of a plane or triangle (none
+/// when the line runs parallel to it). `entering`: crossing from the front (outward) side.
+fn crossings(shape: &Shape, o: WorldV3, d: WorldV3, mut f: impl FnMut(f64, bool)) {
+    match *shape {
+        Shape::Sphere { center, radius } => {
+            let (c, r) = (to_world(center), radius as f64);
+            let oc = o - c;
+            let a = d.dot(d);
+            let b = oc.dot(d);
+            // The discriminant from the distance of the centre to the line (no cancellation
+            // between |oc|² and r² for a small sphere far away).
+            let f_perp = oc - d * (b / a);
+            let disc = a * (r * r - f_perp.dot(f_perp));
+            if !(disc >= 0.0) || !(a > 0.0) {
+                return;
+            }
+            let q = -(b + disc.sqrt().copysign(b));
+            let cc = oc.dot(oc) - r * r;
+            let t0 = q / a;
+            let t1 = if q != 0.0 { cc / q } else { t0 };
+            let (t0, t1) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+            let entering = |t: f64| d.dot(o + d * t - c) < 0.0;
+            f(t0, entering(t0));
+            if t1 != t0 {
+                f(t1, entering(t1));
+            }
+        }
+        Shape::Plane { point, normal } => {
+            let n = to_world(normal);
+            let denom = n.dot(d);
+            if denom != 0.0 && denom.is_finite() {
+                f(n.dot(to_world(point) - o) / denom, denom < 0.0);
+            }
+        }
+        Shape::Triangle { ref p, normal } => {
+            // Möller–Trumbore, edges included.
+            let (p0, p1, p2) = (to_world(p[0]), to_world(p[1]), to_world(p[2]));
+            let (e1, e2) = (p1 - p0, p2 - p0);
+            let pv = d.cross(e2);
+            let det = e1.dot(pv);
+            if !(det != 0.0) {
+                return;
+            }
+            let tv = o - p0;
+            let u = tv.dot(pv) / det;
+            if !(0.0..=1.0).contains(&u) {
+                return;
+            }
+            let qv = tv.cross(e1);
+            let v = d.dot(qv) / det;
+            if !(v >= 0.0 && u + v <= 1.0) {
+                return;
+            }
+            f(e2.dot(qv) / det, d.dot(to_world(normal)) < 0.0);
+        }
     }
 }
 
@@ -311,9 +598,18 @@ impl Recorder for TreeRecorder<'_> {
     const ENABLED: bool = true;
 
     fn begin(&mut self, e: &RayEvent) {
-        if self.skipping > 0 || (self.full() && !self.stack.is_empty()) {
+        if self.skipping > 0 {
             self.skipping += 1;
+            self.omitted += 1;
             return;
+        }
+        if !self.stack.is_empty() && !self.room() {
+            self.skipping = 1;
+            return;
+        }
+        if self.stack.is_empty() {
+            // The root is always recorded.
+            self.nodes += 1;
         }
         let node = self.node(
             e.kind.name(),
@@ -323,7 +619,13 @@ impl Recorder for TreeRecorder<'_> {
             e.spawn,
             e.weight,
         );
-        self.stack.push(node);
+        self.stack.push(Open {
+            node,
+            origin: e.origin,
+            dir: e.dir,
+            spawn: e.spawn,
+            hit: None,
+        });
     }
 
     fn hit(&mut self, e: &HitEvent) {
@@ -331,8 +633,8 @@ impl Recorder for TreeRecorder<'_> {
             return;
         }
         let mut h = self.hit_node(&e.hit, e.normal, e.prim, e.entering, e.n_in, e.n_out);
-        if let Some(Some(s)) = self.spawns.last() {
-            h.self_hit = is_self_hit(self.scene, s, e.prim, e.hit.t);
+        if let Some(Some(s)) = self.stack.last().map(|o| o.spawn) {
+            h.self_hit = is_self_hit(self.scene, &s, e.prim, e.hit.t);
         }
         h.refraction = e.refraction.map(|r| {
             let sin_in = (1.0 - (r.cos_in as f64).powi(2)).max(0.0).sqrt();
@@ -351,13 +653,22 @@ impl Recorder for TreeRecorder<'_> {
                 tir: r.dir.is_none(),
             }
         });
-        if let Some(top) = self.stack.last_mut() {
-            top.hit = Some(h);
-        }
+        let Some(top) = self.stack.last_mut() else {
+            return;
+        };
+        top.node.hit = Some(h);
+        top.hit = Some((e.prim, e.hit.t));
+        // Here rather than at `end`, so a ray's candidates are found before its descendants'.
+        let (origin, dir) = (top.origin, top.dir);
+        self.add_candidates(origin, dir, Some((e.prim, e.hit.t)));
     }
 
     fn shadow(&mut self, e: &ShadowEvent) {
-        if self.skipping > 0 || self.full() {
+        if self.skipping > 0 {
+            self.omitted += 1;
+            return;
+        }
+        if !self.room() {
             return;
         }
         let mut node = self.node(
@@ -371,7 +682,13 @@ impl Recorder for TreeRecorder<'_> {
         node.light = Some(e.light);
         node.blocked = Some(e.blocker.is_some());
         node.light_position = Some(self.scene.light_positions[e.light]);
-        node.light_distance = Some(num(e.light_distance));
+        node.light_distance = Some(if e.light_distance.is_finite() {
+            num(e.light_distance)
+        } else {
+            // Past f32's range: the distance in f64, from the ray's origin in world coordinates.
+            let l = WorldV3::from(self.scene.light_positions[e.light]);
+            (l - WorldV3::from(self.world(e.origin))).length()
+        });
         node.color = c3(e.arriving);
         node.pruned = e.pruned.map(|r| r.name());
         if e.pruned.is_some() {
@@ -388,11 +705,24 @@ impl Recorder for TreeRecorder<'_> {
             h.self_hit = is_self_hit(self.scene, &e.spawn, *prim, bh.t);
             node.hit = Some(h);
         }
+        if e.pruned.is_none() {
+            // The tracer's own limit: the shadow ray stops just short of the light.
+            let t_max = e.light_distance * (1.0 - SHADOW_STOP_SHORT);
+            let blocker = e.blocker.map(|(h, p)| (p, h.t));
+            if let Some((list, left_off)) = self.candidates(e.origin, e.dir, blocker, Some(t_max)) {
+                node.candidates = Some(list);
+                node.candidates_left_off = (left_off > 0).then_some(left_off);
+            }
+        }
         self.attach(node);
     }
 
     fn pruned(&mut self, e: &PrunedEvent) {
-        if self.skipping > 0 || self.full() {
+        if self.skipping > 0 {
+            self.omitted += 1;
+            return;
+        }
+        if !self.room() {
             return;
         }
         let mut node = self.node(
@@ -412,11 +742,10 @@ impl Recorder for TreeRecorder<'_> {
             self.skipping -= 1;
             return;
         }
-        let Some(mut node) = self.stack.pop() else {
+        let Some(open) = self.stack.pop() else {
             return;
         };
-        self.spawns.pop();
-        self.weights.pop();
+        let mut node = open.node;
         node.color = c3(color);
         node.terms = terms.map(|t| TermsNode {
             emission: c3(t.emission),
@@ -426,6 +755,13 @@ impl Recorder for TreeRecorder<'_> {
             reflected: c3(t.reflected),
             transmitted: c3(t.transmitted),
         });
+        if open.hit.is_none() {
+            // A miss: no `hit` came, so its candidates are found now.
+            if let Some((list, left_off)) = self.candidates(open.origin, open.dir, None, None) {
+                node.candidates = Some(list);
+                node.candidates_left_off = (left_off > 0).then_some(left_off);
+            }
+        }
         self.attach(node);
     }
 }

@@ -147,7 +147,7 @@ fn malformed_scenes_are_rejected_with_path_and_message() {
         (
             "unknown material name",
             with(|v| v["objects"][3]["material"] = json!("glas")),
-            "objects[3].material: no material named \"glas\" (defined: floor, glass, red)",
+            "objects[3].material: no material named \"glas\"; did you mean \"glass\"? (defined: floor, glass, red)",
         ),
         (
             "mesh index out of range",

@@ -863,3 +863,93 @@ fn tree_format_text_shows_tir_self_hits_and_pruning() {
         }
     }
 }
+
+// ------------------------------------------------------- line numbers with the size flags
+
+/// A scene whose errors sit on known lines: the radius on line 5, a material name on line 6.
+fn lined_scene(name: &str) -> String {
+    let path = tmp(name);
+    std::fs::write(
+        &path,
+        r#"{
+  "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 40, "width": 4, "height": 4},
+  "materials": {"glass": {}},
+  "objects": [
+    {"type": "sphere", "center": [0, 0, 0], "radius": -1,
+     "material": "glas"}
+  ]
+}"#,
+    )
+    .unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+/// With `--width`/`--height` the CLI re-serialised the scene to one line, so every error said
+/// "line 1": the flags now go into the parsed scene, and every command keeps the file's lines.
+#[test]
+fn size_flags_keep_the_files_line_numbers() {
+    let bad = lined_scene("lined.json");
+    let png = tmp("lined.png");
+    let png = png.to_str().unwrap();
+    let want = [
+        "objects[0].radius: must be > 0 (line 5)",
+        "objects[0].material: no material named \"glas\"; did you mean \"glass\"? (defined: glass) (line 6)",
+    ];
+    for flags in [
+        vec![],
+        vec!["--width", "8"],
+        vec!["--height", "3"],
+        vec!["--width", "8", "--height", "3"],
+    ] {
+        for cmd in [
+            vec!["validate", bad.as_str()],
+            vec!["render", bad.as_str(), "-o", png],
+            vec!["tree", bad.as_str(), "--pixel", "0,0"],
+            vec!["export-pov", bad.as_str(), "-o", png],
+        ] {
+            let args: Vec<&str> = cmd.iter().chain(&flags).copied().collect();
+            let err = fails(&args);
+            for w in want {
+                assert!(err.contains(w), "raytree {args:?}: `{w}` in\n{err}");
+            }
+        }
+    }
+}
+
+/// Syntax errors came in serde's own format with the size flags (`invalid JSON: … at line 2
+/// column 13`) and in the scene's without them: one format now, the same with or without.
+#[test]
+fn syntax_errors_have_one_format_with_or_without_size_flags() {
+    let bad = tmp("syntax.json");
+    std::fs::write(&bad, "{\n  \"camera\": ,\n  \"objects\": []\n}").unwrap();
+    let bad = bad.to_str().unwrap();
+    let plain = fails(&["validate", bad]);
+    assert!(
+        plain.contains("invalid scene:\n  scene: invalid JSON: expected value (line 2)"),
+        "{plain}"
+    );
+    for flags in [["--width", "8"], ["--height", "8"]] {
+        let err = fails(&["validate", bad, flags[0], flags[1]]);
+        assert_eq!(err, plain, "with {flags:?}");
+    }
+}
+
+/// A size flag out of range is reported as the flag's, without the line of the file's value.
+#[test]
+fn a_bad_size_flag_is_named_as_the_flag() {
+    let scene = classroom();
+    let err = fails(&["validate", &scene, "--width", "5000"]);
+    assert!(
+        err.contains(
+            "camera.width: must be an integer from 1 to 4096, found 5000 (given by --width)\n"
+        ),
+        "{err}"
+    );
+    let err = fails(&["validate", &scene, "--height", "0"]);
+    assert!(
+        err.contains(
+            "camera.height: must be an integer from 1 to 4096, found 0 (given by --height)\n"
+        ),
+        "{err}"
+    );
+}

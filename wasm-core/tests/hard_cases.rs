@@ -1609,3 +1609,194 @@ fn hard_case_10_scale_and_translation_invariance() {
     );
     assert!(failures.is_empty(), "below 99.9 %: {failures:?}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// 11. The accepted extremes of scale and position (docs/scene-format.md, Scale).
+// ---------------------------------------------------------------------------------------------
+
+/// What `scene::limits` measures of a scene JSON: the farthest point of its geometry from the
+/// eye (per coordinate, a sphere widened by its radius), its smallest size (a sphere's radius, a
+/// box's longest side, a triangle's longest edge) and the largest ratio of an object's farthest
+/// coordinate from the world origin to its size.
+fn extents(sj: &serde_json::Value) -> (f64, f64, f64) {
+    let p3 = |v: &serde_json::Value| {
+        DVec3::new(
+            v[0].as_f64().unwrap(),
+            v[1].as_f64().unwrap(),
+            v[2].as_f64().unwrap(),
+        )
+    };
+    let eye = p3(&sj["camera"]["eye"]);
+    let (mut far, mut small, mut ratio) = (0.0f64, f64::INFINITY, 0.0f64);
+    let mut point = |p: DVec3, r: f64| far = far.max((p - eye).abs().max_element() + r);
+    let edge =
+        |a: DVec3, b: DVec3, c: DVec3| (a - b).length().max((b - c).length()).max((c - a).length());
+    for o in sj["objects"].as_array().unwrap() {
+        match o["type"].as_str().unwrap() {
+            "sphere" => {
+                let (c, r) = (p3(&o["center"]), o["radius"].as_f64().unwrap());
+                point(c, r);
+                small = small.min(r);
+                ratio = ratio.max((c.abs().max_element() + r) / r);
+            }
+            "plane" => point(p3(&o["point"]), 0.0),
+            "box" => {
+                let (lo, hi) = (p3(&o["min"]), p3(&o["max"]));
+                point(lo, 0.0);
+                point(hi, 0.0);
+                let size = (hi - lo).max_element();
+                small = small.min(size);
+                ratio = ratio.max(lo.abs().max(hi.abs()).max_element() / size);
+            }
+            kind => {
+                let key = if kind == "triangle" {
+                    "vertices"
+                } else {
+                    "positions"
+                };
+                let ps: Vec<DVec3> = o[key].as_array().unwrap().iter().map(p3).collect();
+                let tris: Vec<[usize; 3]> = if kind == "triangle" {
+                    vec![[0, 1, 2]]
+                } else {
+                    serde_json::from_value(o["triangles"].clone()).unwrap()
+                };
+                let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+                for &p in &ps {
+                    point(p, 0.0);
+                    lo = lo.min(p);
+                    hi = hi.max(p);
+                }
+                let mut longest = 0.0f64;
+                for t in tris {
+                    let e = edge(ps[t[0]], ps[t[1]], ps[t[2]]);
+                    small = small.min(e);
+                    longest = longest.max(e);
+                }
+                let size = if kind == "triangle" {
+                    longest
+                } else {
+                    (hi - lo).max_element()
+                };
+                ratio = ratio.max(lo.abs().max(hi.abs()).max_element() / size);
+            }
+        }
+    }
+    (far, small, ratio)
+}
+
+/// Criterion: every lesson scene scaled by the largest factor the limits accept (its farthest
+/// geometry at 0.999 × `MAX_DISTANCE` from the eye), by the smallest (its smallest size at
+/// 1.001 × `MIN_SIZE`), and translated as far from the world origin as they accept (its least
+/// placeable object at 0.99 × `MAX_POSITION_RATIO` times its size), renders within one 8-bit
+/// level of the untransformed scene on at least 99.9 % of its pixels (as case 10, `robust`,
+/// 96×72); and 1 % beyond each limit (2× for the position) it is refused with the error of that
+/// limit (a mesh whose smallest triangles fall below the size while others do not loads with
+/// the warning that they were skipped). (Before the limits, a lesson scaled by 10^12 lost objects and meshes scaled by 10^-12
+/// were refused as degenerate.)
+#[test]
+fn hard_case_11_the_accepted_extremes_of_scale_and_position() {
+    use raytree::scene::limits::{MAX_DISTANCE, MAX_POSITION_RATIO, MIN_SIZE};
+    let lessons = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../lessons");
+    let mut files: Vec<_> = std::fs::read_dir(&lessons)
+        .expect("lessons/")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path().join("scene.json"))
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "lesson scenes found");
+    // The fixed offset is not used (robust is forced); its epsilon must stay within its range.
+    let transformed = |sj: &serde_json::Value, s: f64, t: f64| {
+        let mut sj = sj.clone();
+        transform_scene(&mut sj, s, [t; 3]);
+        if let Some(e) = sj.pointer_mut("/render/epsilon") {
+            *e = json!(e.as_f64().unwrap().min(1e6));
+        }
+        sj
+    };
+    // Refused with the limit's error at a path; or, for the triangles of a mesh that fall below
+    // the smallest size while others do not, loaded with the warning that they were skipped.
+    let refused = |sj: &serde_json::Value, want: &str| -> Result<(), String> {
+        let named = |ds: &[raytree::diagnostics::Diagnostic]| {
+            ds.iter()
+                .any(|d| d.message.contains(want) && !d.path.is_empty())
+        };
+        match raytree::scene::load(&sj.to_string()) {
+            Ok(l) if named(&l.warnings) && want == "1e-10" => Ok(()),
+            Ok(_) => Err("accepted".into()),
+            Err(r) if named(&r.errors) => Ok(()),
+            Err(r) => Err(format!("{:?}", r.errors)),
+        }
+    };
+    let mut failures = Vec::new();
+    let mut worst = 1.0f64;
+    for f in &files {
+        let name = f
+            .parent()
+            .unwrap()
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        let original: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(f).expect("scene.json")).expect("JSON");
+        let base = render_json(original.clone(), "robust");
+        let (far, small, _) = extents(&original);
+        let largest = 0.999 * MAX_DISTANCE / far;
+        let smallest = 1.001 * MIN_SIZE / small;
+        // Translated by t in every coordinate: an object's farthest coordinate grows by at most t.
+        let objects = original["objects"].as_array().unwrap().len();
+        let mut t_max = f64::INFINITY;
+        for i in 0..objects {
+            let mut one = original.clone();
+            one["objects"] = json!([original["objects"][i].clone()]);
+            let (_, size, r) = extents(&one);
+            if size.is_finite() {
+                t_max = t_max.min(0.99 * (MAX_POSITION_RATIO - r) * size);
+            }
+        }
+        let mut line = format!("  {name:26} x{largest:.3e} x{smallest:.3e} +{t_max:.3e}:");
+        for (label, s, t, beyond, want) in [
+            (
+                "largest",
+                largest,
+                0.0,
+                (1.01 * largest, 0.0),
+                "from camera.eye",
+            ),
+            ("smallest", smallest, 0.0, (0.99 * smallest, 0.0), "1e-10"),
+            (
+                "farthest",
+                1.0,
+                t_max,
+                (1.0, 2.0 * t_max),
+                "from the world origin",
+            ),
+        ] {
+            let sj = transformed(&original, s, t);
+            let share = match raytree::scene::load(&sj.to_string()) {
+                Ok(_) => within_one_level(&base, &render_json(sj, "robust")),
+                Err(r) => {
+                    failures.push(format!("{name} {label}: refused: {:?}", r.errors));
+                    continue;
+                }
+            };
+            worst = worst.min(share);
+            line += &format!(" {label} {:.2}%", 100.0 * share);
+            if share < 0.999 {
+                failures.push(format!("{name} {label}: {:.3}%", 100.0 * share));
+            }
+            if let Err(e) = refused(&transformed(&original, beyond.0, beyond.1), want) {
+                failures.push(format!("{name} beyond {label}: {e}"));
+            }
+        }
+        println!("{line}");
+    }
+    println!(
+        "hard case 11: {} lesson scenes at their largest and smallest accepted scale and farthest \
+         accepted position: worst share within one level {:.3}%",
+        files.len(),
+        100.0 * worst
+    );
+    assert!(failures.is_empty(), "{failures:#?}");
+}

@@ -6,6 +6,7 @@
 //! precision, so a scene far from the origin loses no precision where the camera looks.
 
 pub mod box_mesh;
+pub mod limits;
 pub mod mesh_check;
 mod objects;
 mod parse;
@@ -18,7 +19,8 @@ use crate::options::RenderOptions;
 use crate::real::{Real, WorldV3, V3};
 use serde::Serialize;
 
-pub use parse::{load, load_without_accel, Loaded, MAX_IMAGE_SIDE};
+pub use objects::MAX_MESH_ELEMENTS;
+pub use parse::{load, load_edited, load_without_accel, Loaded, MAX_IMAGE_SIDE};
 
 /// Scenes with fewer bounded primitives than this are traced brute force: a BVH would cost more
 /// to traverse than it saves.

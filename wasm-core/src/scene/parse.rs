@@ -2,12 +2,12 @@
 //! the objects (each read by its kind's reader in `objects/`). Every error names its JSON path;
 //! the tracer is handed only scenes that passed.
 
-use super::objects::{read_object, Builder, MaterialTable};
+use super::objects::{mesh_size_message, read_object, Builder, MaterialTable, MAX_MESH_ELEMENTS};
 use super::reader::{index, join, Reader};
 use super::{Light, Material, Scene};
 use crate::camera::{Camera, CameraSpec};
 use crate::diagnostics::{Diagnostic, Report};
-use crate::json_locate::locate_paths;
+use crate::json_locate::{locate, oversized_mesh_arrays};
 use crate::options::RenderOptions;
 use crate::real::{to_v3, Real, WorldV3, V3};
 use serde_json::{Map, Value};
@@ -34,12 +34,39 @@ pub fn load(src: &str) -> Result<Loaded, Report> {
 /// `load` without the BVH build (the scene then traces brute force until `build_accel`), so
 /// that a caller can time the build on its own.
 pub fn load_without_accel(src: &str) -> Result<Loaded, Report> {
-    let value: Value = match serde_json::from_str(src) {
+    load_edited(src, |_| {})
+}
+
+/// `load_without_accel` with `edit` applied to the parsed JSON before it is read (the CLI's
+/// `--width`/`--height`); every diagnostic is still placed on its line of `src`.
+pub fn load_edited(src: &str, edit: impl FnOnce(&mut Value)) -> Result<Loaded, Report> {
+    // A mesh over the element limit is refused on its text, before its parse costs ~100 bytes
+    // of memory per byte. Text that short cannot hold one (an item takes at least two bytes).
+    if src.len() > 2 * MAX_MESH_ELEMENTS {
+        let over = oversized_mesh_arrays(src, MAX_MESH_ELEMENTS);
+        if !over.is_empty() {
+            let errors = over
+                .into_iter()
+                .map(|o| Diagnostic {
+                    line: Some(o.line),
+                    column: Some(o.column),
+                    ..Diagnostic::new(o.path, mesh_size_message(o.field, o.count))
+                })
+                .collect();
+            return Err(Report {
+                ok: false,
+                errors,
+                warnings: vec![],
+            });
+        }
+    }
+    let mut value: Value = match serde_json::from_str(src) {
         Ok(v) => v,
         Err(e) => {
             let mut d = Diagnostic::new("", format!("invalid JSON: {}", strip_position(&e)));
             d.line = Some(e.line());
-            d.column = Some(e.column());
+            // serde_json gives column 0 for an error at a line break; positions are 1-based.
+            d.column = Some(e.column().max(1));
             return Err(Report {
                 ok: false,
                 errors: vec![d],
@@ -47,32 +74,26 @@ pub fn load_without_accel(src: &str) -> Result<Loaded, Report> {
             });
         }
     };
+    edit(&mut value);
     let mut reader = Reader::default();
     let scene = build(&mut reader, &value);
-    // Positions are only needed to place diagnostics; a clean scene skips the scan.
-    let positions = if reader.errors.is_empty() && reader.warnings.is_empty() {
-        Default::default()
-    } else {
-        locate_paths(src)
-    };
-    let place = |mut d: Diagnostic| {
-        // Point at the deepest located prefix of the path (a missing field has no position of its own).
-        let mut p = d.path.as_str();
-        loop {
-            if let Some(&(line, col)) = positions.get(p) {
+    drop(value);
+    let (mut errors, mut warnings) = reader.into_lists();
+    // Positions are only needed to place diagnostics, and only theirs are looked for.
+    if !errors.is_empty() || !warnings.is_empty() {
+        let paths: Vec<&str> = errors
+            .iter()
+            .chain(&warnings)
+            .map(|d| d.path.as_str())
+            .collect();
+        let found = locate(src, &paths);
+        for (d, at) in errors.iter_mut().chain(warnings.iter_mut()).zip(found) {
+            if let Some((line, column)) = at {
                 d.line = Some(line);
-                d.column = Some(col);
-                break;
-            }
-            match p.rfind(['.', '[']) {
-                Some(i) => p = &p[..i],
-                None => break,
+                d.column = Some(column);
             }
         }
-        d
-    };
-    let errors: Vec<Diagnostic> = reader.errors.into_iter().map(place).collect();
-    let warnings: Vec<Diagnostic> = reader.warnings.into_iter().map(place).collect();
+    }
     match scene {
         Some(scene) if errors.is_empty() => Ok(Loaded { scene, warnings }),
         _ => Err(Report {
@@ -228,7 +249,7 @@ fn build(reader: &mut Reader, v: &Value) -> Option<Scene> {
 
     let lights = read_lights(reader, top, origin);
 
-    let mut b = Builder::new(origin);
+    let mut b = Builder::new(origin, camera_spec.is_some());
     for p in &lights.positions {
         b.grow(*p);
     }
@@ -242,6 +263,17 @@ fn build(reader: &mut Reader, v: &Value) -> Option<Scene> {
         }
     }
 
+    // Exponential growth against the ray budget (options.rs).
+    let pixels = camera_spec.map(|c| c.width as u64 * c.height as u64);
+    crate::options::warn_growth(
+        reader,
+        &render,
+        &materials.list,
+        &materials.names,
+        &used,
+        lights.local.len(),
+        pixels,
+    );
     let camera_spec = camera_spec?;
     if !reader.errors.is_empty() {
         return None;
@@ -353,6 +385,7 @@ fn read_objects(
     let table = MaterialTable {
         index: &materials.index,
         list: &materials.list,
+        names: &materials.names,
     };
     let mut used = vec![false; materials.list.len()];
     match top.get("objects") {

@@ -6,22 +6,64 @@ use crate::diagnostics::Diagnostic;
 use crate::real::Real;
 use serde_json::{Map, Value};
 
+/// The most errors, and the most warnings, a report lists: past them a scene's problems are only
+/// counted, and the report ends with one more diagnostic saying how many were left out (at the
+/// first of them). A scene of a million broken objects must not make a million messages.
+pub const MAX_LISTED: usize = 100;
+
+/// The diagnostics of one kind (errors or warnings): the first `MAX_LISTED`, and how many there
+/// were in all.
+#[derive(Default)]
+struct Tally {
+    count: usize,
+    /// The path of the first diagnostic past `MAX_LISTED`.
+    first_unlisted: Option<String>,
+}
+
 #[derive(Default)]
 pub struct Reader {
+    /// The first `MAX_LISTED` errors (`error_count` counts them all).
     pub errors: Vec<Diagnostic>,
+    /// The first `MAX_LISTED` warnings.
     pub warnings: Vec<Diagnostic>,
+    error_tally: Tally,
+    warning_tally: Tally,
 }
 
+/// The path of member `key` of the value at `path` (`a.b`). Built by hand, not by `format!`:
+/// every field read makes one, and a scene of 100,000 objects spent a fifth of its validation
+/// in the formatting machinery.
 pub fn join(path: &str, key: &str) -> String {
     if path.is_empty() {
-        key.to_string()
-    } else {
-        format!("{path}.{key}")
+        return key.to_string();
     }
+    let mut s = String::with_capacity(path.len() + 1 + key.len());
+    s.push_str(path);
+    s.push('.');
+    s.push_str(key);
+    s
 }
 
+/// The path of item `i` of the array at `path` (`a[3]`).
 pub fn index(path: &str, i: usize) -> String {
-    format!("{path}[{i}]")
+    let mut digits = [0u8; 20];
+    let mut n = digits.len();
+    let mut x = i;
+    loop {
+        n -= 1;
+        digits[n] = b'0' + (x % 10) as u8;
+        x /= 10;
+        if x == 0 {
+            break;
+        }
+    }
+    let mut s = String::with_capacity(path.len() + 2 + digits.len() - n);
+    s.push_str(path);
+    s.push('[');
+    // ASCII digits.
+    s.extend(digits[n..].iter().map(|&d| d as char));
+    s.push(']');
+    s
 }
 
 fn type_name(v: &Value) -> &'static str {
@@ -35,13 +77,67 @@ fn type_name(v: &Value) -> &'static str {
     }
 }
 
+fn record(
+    list: &mut Vec<Diagnostic>,
+    tally: &mut Tally,
+    path: String,
+    message: impl FnOnce() -> String,
+) {
+    tally.count += 1;
+    if list.len() < MAX_LISTED {
+        list.push(Diagnostic::new(path, message()));
+    } else if tally.first_unlisted.is_none() {
+        tally.first_unlisted = Some(path);
+    }
+}
+
+/// The closing diagnostic of a list that was cut at `MAX_LISTED`, placed at the first one left out.
+fn unlisted(tally: &Tally, what: &str) -> Option<Diagnostic> {
+    let path = tally.first_unlisted.clone()?;
+    let more = tally.count - MAX_LISTED;
+    Some(Diagnostic::new(
+        path,
+        format!("and {more} more {what}, the first of them here (a report lists only the first {MAX_LISTED})"),
+    ))
+}
+
 impl Reader {
     pub fn error(&mut self, path: impl Into<String>, message: impl Into<String>) {
-        self.errors.push(Diagnostic::new(path, message));
+        record(&mut self.errors, &mut self.error_tally, path.into(), || {
+            message.into()
+        });
+    }
+
+    /// `error` with a message that is only made if it will be listed (a costly one: a search).
+    pub fn error_with(&mut self, path: impl Into<String>, message: impl FnOnce() -> String) {
+        record(
+            &mut self.errors,
+            &mut self.error_tally,
+            path.into(),
+            message,
+        );
     }
 
     pub fn warn(&mut self, path: impl Into<String>, message: impl Into<String>) {
-        self.warnings.push(Diagnostic::new(path, message));
+        record(
+            &mut self.warnings,
+            &mut self.warning_tally,
+            path.into(),
+            || message.into(),
+        );
+    }
+
+    /// Every error raised so far, listed or not.
+    pub fn error_count(&self) -> usize {
+        self.error_tally.count
+    }
+
+    /// The listed errors and warnings, each list closed by a count of those left out.
+    pub fn into_lists(self) -> (Vec<Diagnostic>, Vec<Diagnostic>) {
+        let (mut errors, mut warnings) = (self.errors, self.warnings);
+        errors.extend(unlisted(&self.error_tally, "errors"));
+        warnings.extend(unlisted(&self.warning_tally, "warnings"));
+        (errors, warnings)
     }
 
     /// Reads `v` as an object and reports every key not in `allowed` (a typo must not be ignored).

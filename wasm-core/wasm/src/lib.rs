@@ -80,19 +80,27 @@ impl Tracer {
         self.session.self_hit_mask(x, y, w, h)
     }
 
-    /// `[primary, reflected, transmitted, shadow]` rays cast by the last `render_tile`.
+    /// `[primary, reflected, transmitted, shadow]` rays cast by the last `render_tile`, then the
+    /// number of its pixels that spent their ray budget.
     pub fn last_counts(&self) -> Vec<u32> {
         let c = self.session.last_counts;
-        [c.primary, c.reflected, c.transmitted, c.shadow]
-            .map(|v| v.min(u32::MAX as u64) as u32)
-            .to_vec()
+        [
+            c.primary,
+            c.reflected,
+            c.transmitted,
+            c.shadow,
+            c.budget_pixels,
+        ]
+        .map(|v| v.min(u32::MAX as u64) as u32)
+        .to_vec()
     }
 
-    /// The pixel's ray tree (docs/ray-tree.md), in world coordinates; a pixel outside the image throws.
+    /// The pixel's ray tree (docs/ray-tree.md), in world coordinates, at most 20,000 nodes and
+    /// 8 MB; a pixel outside the image throws.
     pub fn trace_pixel(&self, x: u32, y: u32) -> Result<String, JsValue> {
         self.session
-            .trace_pixel(x, y)
-            .map(|node| serde_json_string(&node))
+            .trace_pixel_json(x, y)
+            .map(|(_, json)| json)
             .map_err(thrown)
     }
 

@@ -5,6 +5,7 @@
 export type {
   CameraInfo,
   CameraSpec,
+  Candidate,
   CoreError,
   Diagnostic,
   Hit,
@@ -17,6 +18,7 @@ export type {
   RayNode,
   RayTree,
   Refraction,
+  Rejected,
   RenderSettings,
   SceneInfo,
   TermSwitches,

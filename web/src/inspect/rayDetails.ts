@@ -2,7 +2,7 @@
 // under the tree JSON's own field name (treeText.ts FIELDS), so the words of the lessons, the CLI
 // and docs/ray-tree.md are the words on the page.
 
-import type { RayNode, RenderSettings } from "../core/types";
+import type { RayNode, Rejected, RenderSettings } from "../core/types";
 import { el } from "../lib/dom";
 import { KIND_COLOURS } from "./draw";
 import {
@@ -25,6 +25,18 @@ export function termsLine(n: RayNode): string {
   const t = n.terms;
   return `emission ${colour(t.emission)} · ambient ${colour(t.ambient)} · diffuse ${colour(t.diffuse)} · specular ${colour(t.specular)} · reflected ${colour(t.reflected)} · transmitted ${colour(t.transmitted)}`;
 }
+
+/** Why the closest-hit search passed over a candidate, in words. */
+export const REJECTED: Record<Rejected, string> = {
+  farther: "farther: a closer hit was found",
+  behind_origin: "behind_origin: t ≤ 0, behind the ray's start",
+  beyond_light: "beyond_light: past the light, so it cannot block",
+  too_close: "too_close: nearer than the hit, yet within rounding of the ray's start",
+};
+
+/** What a `ray_budget` stub means (the pixel stopped casting; docs/scene-format.md `render`). */
+export const RAY_BUDGET_NOTE = (settings: RenderSettings): string =>
+  `this pixel had already cast its budget of ${settings.max_rays_per_pixel?.toLocaleString("en-US") ?? "max_rays_per_pixel"} rays (render.max_rays_per_pixel). This scene's rays double at every bounce, so the tree would never finish; the pixel keeps the colour it had`;
 
 /** One row: the field names it shows (its label) and the value. */
 export type DetailRow = [FieldName[], string];
@@ -94,8 +106,22 @@ export function detailRows(n: RayNode, settings: RenderSettings): DetailRow[] {
   if (n.terms)
     rows.push([["terms"], termsLine(n) + (Object.values(n.terms).some(hasTiny) ? ` (${TINY_NOTE})` : "")]);
   rows.push([["color"], colour(n.color, 4)]);
+  if (n.candidates?.length || n.candidates_left_off) {
+    // What the closest-hit search saw along this ray besides its hit, as the core recorded it.
+    const list = (n.candidates ?? []).map(
+      (c) =>
+        `t = ${num(c.t, 4)}: ${objectName(c)}${c.triangle !== null ? ` triangle ${c.triangle}` : ""}, ${c.entering ? "entering" : "leaving"} — ${REJECTED[c.rejected]}`,
+    );
+    if (n.candidates_left_off) list.push(`and ${n.candidates_left_off} more not listed`);
+    rows.push([["candidates", "rejected"], list.join("; ")]);
+  }
   if (n.pruned)
-    rows.push([["pruned"], `${n.pruned}: not cast (${prunedLabel(n, settings).replace(/^pruned: /, "")})`]);
+    rows.push([
+      ["pruned"],
+      n.pruned === "ray_budget"
+        ? `ray_budget: not cast (${RAY_BUDGET_NOTE(settings)})`
+        : `${n.pruned}: not cast (${prunedLabel(n, settings).replace(/^pruned: /, "")})`,
+    ]);
   return rows;
 }
 

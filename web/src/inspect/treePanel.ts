@@ -114,7 +114,7 @@ export class TreePanel {
       status.dataset.cast = String(c.cast);
       status.dataset.notCast = String(c.notCast);
       status.title =
-        "not cast: nodes the tracer records for rays it decided not to cast — a light behind the surface, a child pruned by max_depth, min_contribution or total internal reflection";
+        "not cast: nodes the tracer records for rays it decided not to cast — a light behind the surface, a child pruned by max_depth, min_contribution or total internal reflection, or a ray past the pixel's ray budget";
     } else status.removeAttribute("title");
     status.hidden = status.textContent === "";
   }

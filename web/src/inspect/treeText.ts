@@ -146,6 +146,10 @@ export function prunedText(
       return "total internal reflection";
     case "light_behind_surface":
       return "light behind surface";
+    case "ray_budget":
+      return settings?.max_rays_per_pixel !== undefined
+        ? `ray budget spent (${settings.max_rays_per_pixel.toLocaleString("en-US")} rays)`
+        : "ray budget spent";
   }
 }
 
@@ -216,6 +220,8 @@ export const FIELDS = {
   transmitted: "k_t times the transmitted child's colour",
   color: "what the ray returns, before its parent scales it",
   pruned: "why the ray was not cast",
+  candidates: "the other surfaces the ray's line crosses, with the t the closest-hit search rejected",
+  rejected: "why a candidate is not the hit: farther, behind_origin, beyond_light or too_close",
   pixel: "the pixel the tree is for",
   rgb8: "the rendered pixel: color clamped, ×255, rounded",
 } as const;
@@ -232,6 +238,11 @@ export const FIELD_VALUES: readonly string[] = [
   "min_contribution",
   "total_internal_reflection",
   "light_behind_surface",
+  "ray_budget",
+  "farther",
+  "behind_origin",
+  "beyond_light",
+  "too_close",
   "true",
   "false",
   "null",

@@ -328,6 +328,17 @@ export function deriveSteps(tree: RayTree, coefficients: SceneCoefficients | nul
         });
         continue;
       }
+      if (s.pruned === "ray_budget") {
+        push({
+          kind: "prune",
+          nodeId: sid,
+          line: 8,
+          title: `Ray budget spent: no shadow ray to light ${i}`,
+          tex: `\\text{rays cast} = \\text{max\\_rays\\_per\\_pixel} = ${texNum(settings.max_rays_per_pixel ?? 0)} \\;\\Rightarrow\\; \\text{no shadow ray, light ${i} adds } 0`,
+          text: `This pixel has cast its whole ray budget (${num(settings.max_rays_per_pixel ?? 0)} rays, render.max_rays_per_pixel): the shadow ray toward light ${i} is not cast and that light adds nothing. This scene's rays double at every bounce, so its tree would never finish.`,
+        });
+        continue;
+      }
       if (s.blocked) {
         const by = objectName(s.hit);
         push({
@@ -353,7 +364,10 @@ export function deriveSteps(tree: RayTree, coefficients: SceneCoefficients | nul
       const lit = shadows.filter((s) => !s.pruned && !s.blocked);
       const notLit = shadows
         .filter((s) => s.pruned || s.blocked)
-        .map((s) => `${lightOf(s)} ${s.pruned ? "behind" : "blocked"}`);
+        .map(
+          (s) =>
+            `${lightOf(s)} ${s.pruned === "ray_budget" ? "not cast (ray budget)" : s.pruned ? "behind" : "blocked"}`,
+        );
       const absent =
         shadows.length === 0
           ? "the tree has no shadow rays here (no lights, or shadows off), so it records no L_i"
@@ -436,6 +450,17 @@ export function deriveSteps(tree: RayTree, coefficients: SceneCoefficients | nul
           title: "Total internal reflection",
           tex: `\\sin^2\\theta_{out} > 1 \\;\\Rightarrow\\; \\text{no transmitted ray}`,
           text: "Total internal reflection: there is no transmitted ray.",
+        });
+        continue;
+      }
+      if (c.pruned === "ray_budget") {
+        push({
+          kind: "prune",
+          nodeId: cid,
+          line: pruneLine,
+          title: `Pruned: ray budget spent (${c.kind} ray not cast)`,
+          tex: `\\text{rays cast} = \\text{max\\_rays\\_per\\_pixel} = ${texNum(settings.max_rays_per_pixel ?? 0)} \\;\\Rightarrow\\; \\text{stop: } ${k}\\cdot\\text{getColor}(\\ldots)\\ \\text{is not added}`,
+          text: `The ${c.kind} ray is not cast: this pixel has already cast its budget of ${num(settings.max_rays_per_pixel ?? 0)} rays (render.max_rays_per_pixel). This scene's rays double at every bounce (its weights do not decay), so the tree would never finish; the pixel keeps the colour it has.`,
         });
         continue;
       }

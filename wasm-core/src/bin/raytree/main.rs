@@ -5,13 +5,15 @@ mod args;
 mod bench;
 mod generate;
 mod povray;
+mod tree_json;
 mod tree_text;
 
 use args::{Cmd, Overrides, TreeFormat};
+use raytree::diagnostics::Diagnostic;
 use raytree::options::{apply_overrides, RenderOptions};
-use raytree::render::{render_image, trace_tree};
-use raytree::scene::{load_without_accel, Scene};
-use std::io::Write;
+use raytree::render::{page_tree, render_image};
+use raytree::scene::{load_edited, Scene};
+use std::io::{BufWriter, Write};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -26,9 +28,9 @@ struct Loaded {
 
 fn load_scene(path: &str, a: &Overrides) -> Result<Loaded, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let text = if a.width.is_some() || a.height.is_some() {
-        let mut v: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| format!("{path}: invalid JSON: {e}"))?;
+    // The size flags go into the parsed scene, not into its text: every diagnostic keeps the
+    // line it has in the file, and syntax errors are reported like every other error.
+    let sized = |v: &mut serde_json::Value| {
         if let Some(cam) = v.get_mut("camera").and_then(|c| c.as_object_mut()) {
             if let Some(w) = a.width {
                 cam.insert("width".into(), w.into());
@@ -37,12 +39,13 @@ fn load_scene(path: &str, a: &Overrides) -> Result<Loaded, String> {
                 cam.insert("height".into(), h.into());
             }
         }
-        v.to_string()
-    } else {
-        text
     };
-    let mut loaded = load_without_accel(&text).map_err(|report| {
-        let lines: Vec<String> = report.errors.iter().map(|d| format!("  {d}")).collect();
+    let mut loaded = load_edited(&text, sized).map_err(|report| {
+        let lines: Vec<String> = report
+            .errors
+            .into_iter()
+            .map(|d| format!("  {}", from_flag(d, a)))
+            .collect();
         format!("{path}: invalid scene:\n{}", lines.join("\n"))
     })?;
     let start = Instant::now();
@@ -61,6 +64,19 @@ fn load_scene(path: &str, a: &Overrides) -> Result<Loaded, String> {
         opts,
         accel_ms,
     })
+}
+
+/// A diagnostic about a value a size flag set: it is the flag's, not the file's line's.
+fn from_flag(mut d: Diagnostic, a: &Overrides) -> Diagnostic {
+    let flag = match d.path.as_str() {
+        "camera.width" if a.width.is_some() => "--width",
+        "camera.height" if a.height.is_some() => "--height",
+        _ => return d,
+    };
+    d.line = None;
+    d.column = None;
+    d.message = format!("{} (given by {flag})", d.message);
+    d
 }
 
 fn write_png(path: &str, w: u32, h: u32, rgba: &[u8]) -> Result<(), String> {
@@ -117,6 +133,11 @@ fn run(command: Cmd) -> Result<(), String> {
                     "rays": {"primary": counts.primary, "reflected": counts.reflected,
                              "transmitted": counts.transmitted, "shadow": counts.shadow,
                              "total": counts.total()},
+                    // Pixels that spent their ray budget and were finished with what they had.
+                    "ray_budget": {"per_pixel": opts.pixel_budget(w as u64 * h as u64),
+                                   "max_rays_per_pixel": opts.max_rays_per_pixel,
+                                   "max_rays_per_frame": opts.max_rays_per_frame,
+                                   "pixels_reached": counts.budget_pixels},
                     "seconds": seconds,
                     "mrays_per_s": counts.total() as f64 / seconds.max(1e-9) / 1e6,
                     "threads": threads,
@@ -135,21 +156,20 @@ fn run(command: Cmd) -> Result<(), String> {
             if x >= w || y >= h {
                 return Err(format!("--pixel: {x},{y} is outside the {w}x{h} image"));
             }
-            let tree = trace_tree(&scene, &opts, &scene.camera, x, y);
-            let text = match a.format {
+            // The page's tree (at most 20,000 nodes, 8 MB of JSON), written as it is serialised.
+            let (tree, _) = page_tree(&scene, &opts, &scene.camera, (x, y));
+            let mut out = BufWriter::new(std::io::stdout().lock());
+            match a.format {
                 TreeFormat::Json => {
-                    let mut json =
-                        serde_json::to_string_pretty(&tree).map_err(|e| e.to_string())?;
-                    json.push('\n');
-                    json
+                    tree_json::write(&mut out, &tree).map_err(|e| e.to_string())?;
+                    out.write_all(b"\n").map_err(|e| e.to_string())?;
                 }
                 TreeFormat::Text => {
                     let v = serde_json::to_value(&tree).map_err(|e| e.to_string())?;
-                    tree_text::render(&v)
+                    tree_text::write(&mut out, &v).map_err(|e| e.to_string())?;
                 }
-            };
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes()).map_err(|e| e.to_string())?;
+            }
+            out.flush().map_err(|e| e.to_string())?;
         }
         Cmd::Generate(a) => {
             let scene = generate::generate(&a.kind, a.size)?;

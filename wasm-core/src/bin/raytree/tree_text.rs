@@ -3,19 +3,18 @@
 //! significant digits. Printing only: it reads the tree's JSON value and computes nothing.
 
 use serde_json::Value;
-use std::fmt::Write;
+use std::fmt::Write as _;
+use std::io::{self, Write};
 
-/// The listing, one `\n`-terminated line per node.
-pub fn render(tree: &Value) -> String {
-    let mut out = String::new();
-    node(&mut out, tree, "", "");
-    out
+/// Writes the listing to `out`, one `\n`-terminated line per node, as it goes.
+pub fn write(out: &mut impl Write, tree: &Value) -> io::Result<()> {
+    node(out, tree, "", "")
 }
 
 /// Writes `n`'s line (after `lead`, the guides of its ancestors and its own `├─`/`└─`) and then
 /// its children's, whose guides continue `indent`.
-fn node(out: &mut String, n: &Value, lead: &str, indent: &str) {
-    let _ = writeln!(out, "{lead}{}", line(n));
+fn node(out: &mut impl Write, n: &Value, lead: &str, indent: &str) -> io::Result<()> {
+    writeln!(out, "{lead}{}", line(n))?;
     let children = n["children"].as_array().map_or(&[][..], Vec::as_slice);
     for (i, c) in children.iter().enumerate() {
         let last = i + 1 == children.len();
@@ -29,8 +28,9 @@ fn node(out: &mut String, n: &Value, lead: &str, indent: &str) {
             c,
             &format!("{indent}{branch}"),
             &format!("{indent}{cont}"),
-        );
+        )?;
     }
+    Ok(())
 }
 
 /// One node: `kind depth N: what happened, …` (see the README's CLI reference for an example).
@@ -100,8 +100,32 @@ fn line(n: &Value) -> String {
             s["offset"].as_str().unwrap_or("?")
         ));
     }
+    // The other surfaces the ray crosses ahead of its origin (the JSON also lists those behind).
+    if let Some(c) = n["candidates"].as_array() {
+        let ahead: Vec<String> = c
+            .iter()
+            .filter(|c| c["rejected"] != "behind_origin")
+            .map(|c| {
+                format!(
+                    "#{} t {} ({})",
+                    int(&c["object"]),
+                    num(&c["t"]),
+                    c["rejected"].as_str().unwrap_or("?").replace('_', " ")
+                )
+            })
+            .collect();
+        if !ahead.is_empty() {
+            parts.push(format!("also crosses {}", ahead.join(", ")));
+        }
+    }
+    if let (Some(cast), Some(budget)) = (n["rays_cast"].as_u64(), n["ray_budget"].as_u64()) {
+        parts.push(format!("{cast} rays cast of a budget of {budget}"));
+    }
     if n["truncated"].as_bool() == Some(true) {
-        parts.push("tree truncated (too many nodes)".into());
+        match n["omitted"].as_u64() {
+            Some(k) => parts.push(format!("tree truncated ({k} nodes not recorded)")),
+            None => parts.push("children not recorded (tree truncated)".into()),
+        }
     }
     format!("{kind} depth {}: {}", int(&n["depth"]), parts.join(", "))
 }

@@ -3,6 +3,7 @@
 
 use super::{mesh, Builder, Head, Surface};
 use crate::scene::box_mesh::box_triangles;
+use crate::scene::limits;
 use crate::scene::reader::Reader;
 use crate::scene::ObjectInfo;
 
@@ -23,6 +24,20 @@ pub fn read(reader: &mut Reader, b: &mut Builder, h: &Head, info: &mut ObjectInf
     };
     if (0..3).any(|k| !(lo[k] < hi[k])) {
         reader.error(h.at("max"), "must be greater than min in every coordinate");
+        return Surface {
+            thick: false,
+            thin_name: h.kind.name(),
+        };
+    }
+    // Big enough, within reach of the eye, and placeable by the file's precision (`limits`).
+    let size = limits::extent(&[lo, hi]);
+    if !(limits::big_enough(reader, &h.at("max"), size, "the box's longest side")
+        && b.limits
+            .near_eye(reader, &h.at("min"), lo, 0.0, "the point lies")
+        && b.limits
+            .near_eye(reader, &h.at("max"), hi, 0.0, "the point lies")
+        && limits::placeable(reader, &h.at("min"), limits::reach(&[lo, hi]), size))
+    {
         return Surface {
             thick: false,
             thin_name: h.kind.name(),

@@ -1,10 +1,12 @@
 //! The mesh reader: `positions` ([x, y, z] points) and `triangles` ([i, j, k] indices into them,
 //! counter-clockwise seen from the front), and the compile step a box shares. A mesh is thick
 //! when it is closed and consistently wound (`mesh_check`), otherwise a thin surface; degenerate
-//! triangles are skipped with a warning, and a mesh with nothing left is an error.
+//! triangles, and those below the smallest size (`scene::limits`), are skipped with a warning,
+//! and a mesh with nothing left is an error.
 
 use super::{Builder, Head, Surface};
 use crate::real::WorldV3;
+use crate::scene::limits::{self, MIN_SIZE};
 use crate::scene::mesh_check;
 use crate::scene::reader::{index, join, Reader};
 use crate::scene::ObjectInfo;
@@ -16,8 +18,24 @@ pub const FIELDS: &[&str] = &["type", "material", "positions", "triangles"];
 /// input can ask for).
 pub const MAX_MESH_ELEMENTS: usize = 4_000_000;
 
+/// The error for a mesh's `positions` or `triangles` (`field`) of `n` items, outside its bounds.
+pub fn size_message(field: &str, n: usize) -> String {
+    if field == "positions" {
+        format!("must have from 3 to {MAX_MESH_ELEMENTS} positions, found {n}")
+    } else {
+        format!("must have from 1 to {MAX_MESH_ELEMENTS} triangles, found {n}")
+    }
+}
+
 pub fn read(reader: &mut Reader, b: &mut Builder, h: &Head, info: &mut ObjectInfo) -> Surface {
-    let shape = match read_mesh(reader, h.map, &h.path) {
+    let (positions, tris) = read_mesh(reader, h.map, &h.path);
+    // Within reach of the eye, and placeable by the file's precision (`scene::limits`).
+    let positions = positions.filter(|ps| {
+        let pp = h.at("positions");
+        b.limits.all_near_eye(reader, &pp, ps)
+            && limits::placeable(reader, &pp, limits::reach(ps), limits::extent(ps))
+    });
+    let shape = match (positions, tris) {
         (Some(positions), Some(tris)) => compile(reader, b, h, info, &positions, &tris),
         // Unreadable: no primitives, and (for the finish step) an open, consistent mesh.
         _ => MeshShape {
@@ -54,24 +72,45 @@ pub fn compile(
     positions: &[[f64; 3]],
     tris: &[[usize; 3]],
 ) -> MeshShape {
-    let degenerate = b.triangles(h.object, positions, tris);
-    if !degenerate.is_empty() {
-        let shown: Vec<String> = degenerate.iter().take(5).map(|t| t.to_string()).collect();
+    let skipped = b.triangles(h.object, positions, tris);
+    let listed = |ts: &[usize]| {
+        let shown: Vec<String> = ts.iter().take(5).map(|t| t.to_string()).collect();
+        format!(
+            "{}{}",
+            shown.join(", "),
+            if ts.len() > 5 { ", …" } else { "" }
+        )
+    };
+    if !skipped.degenerate.is_empty() {
         reader.warn(
             h.at("triangles"),
             format!(
-                "{} degenerate triangle(s) (zero area) skipped: {}{}",
-                degenerate.len(),
-                shown.join(", "),
-                if degenerate.len() > 5 { ", …" } else { "" }
+                "{} degenerate triangle(s) (zero area) skipped: {}",
+                skipped.degenerate.len(),
+                listed(&skipped.degenerate)
             ),
         );
     }
-    if b.prims.len() == h.prims_before && reader.errors.len() == h.errors_before {
-        reader.error(h.at("triangles"), "every triangle is degenerate");
+    if !skipped.tiny.is_empty() {
+        reader.warn(
+            h.at("triangles"),
+            format!(
+                "{} triangle(s) smaller than {MIN_SIZE:e} (the smallest size the tracer's single precision can represent) skipped: {}",
+                skipped.tiny.len(),
+                listed(&skipped.tiny)
+            ),
+        );
+    }
+    if b.prims.len() == h.prims_before && reader.error_count() == h.errors_before {
+        let why = match (skipped.degenerate.is_empty(), skipped.tiny.is_empty()) {
+            (_, true) => "every triangle is degenerate".to_string(),
+            (true, false) => format!("every triangle is smaller than {MIN_SIZE:e}, the smallest size the tracer's single precision can represent (see Scale in docs/scene-format.md)"),
+            (false, false) => format!("every triangle is degenerate or smaller than {MIN_SIZE:e}, the smallest size the tracer's single precision can represent (see Scale in docs/scene-format.md)"),
+        };
+        reader.error(h.at("triangles"), why);
     }
     let mut skip = vec![false; tris.len()];
-    for &d in &degenerate {
+    for &d in skipped.degenerate.iter().chain(&skipped.tiny) {
         skip[d] = true;
     }
     let kept: Vec<[usize; 3]> = tris
@@ -136,13 +175,7 @@ pub fn read_mesh(reader: &mut Reader, map: &Map<String, Value>, path: &str) -> M
             return None;
         };
         if items.len() < 3 || items.len() > MAX_MESH_ELEMENTS {
-            reader.error(
-                &pp,
-                format!(
-                    "must have from 3 to {MAX_MESH_ELEMENTS} positions, found {}",
-                    items.len()
-                ),
-            );
+            reader.error(&pp, size_message("positions", items.len()));
             return None;
         }
         let mut out = Vec::with_capacity(items.len());
@@ -158,13 +191,7 @@ pub fn read_mesh(reader: &mut Reader, map: &Map<String, Value>, path: &str) -> M
             return None;
         };
         if items.is_empty() || items.len() > MAX_MESH_ELEMENTS {
-            reader.error(
-                &tp,
-                format!(
-                    "must have from 1 to {MAX_MESH_ELEMENTS} triangles, found {}",
-                    items.len()
-                ),
-            );
+            reader.error(&tp, size_message("triangles", items.len()));
             return None;
         }
         let n = positions.as_ref().map_or(usize::MAX, |p| p.len());

@@ -17,6 +17,7 @@ mod sphere;
 mod triangle;
 
 pub use builder::Builder;
+pub use mesh::{size_message as mesh_size_message, MAX_MESH_ELEMENTS};
 
 use super::reader::{index, join, Reader};
 use super::{Material, Object, ObjectInfo, ObjectType};
@@ -28,41 +29,117 @@ pub struct MaterialTable<'a> {
     /// Name → index into `list`.
     pub index: &'a HashMap<String, usize>,
     pub list: &'a [Material],
+    /// The names of `list`, in its order.
+    pub names: &'a [String],
 }
 
+/// Up to this many defined materials, an unknown name's error lists them all; past it, the
+/// first few by name and how many there are (the message stays short whatever the scene).
+const LISTED_MATERIALS: usize = 8;
+
 impl MaterialTable<'_> {
-    /// The index of the material `object.material` names; an error (listing the defined names,
-    /// sorted) when it names none.
+    /// The index of the material `object.material` names; an error (the nearest defined name,
+    /// and the defined names, sorted, or the first few of them) when it names none.
     fn lookup(&self, reader: &mut Reader, map: &Map<String, Value>, path: &str) -> Option<usize> {
         let m = reader.required(map, path, "material")?;
         let name = reader.string(m, &join(path, "material"))?;
         match self.index.get(name) {
             Some(&mi) => Some(mi),
             None => {
-                let mut known: Vec<&str> = self.index.keys().map(|s| s.as_str()).collect();
-                known.sort_unstable();
-                reader.error(
-                    join(path, "material"),
-                    format!(
-                        "no material named \"{name}\" (defined: {})",
-                        if known.is_empty() {
-                            "none".to_string()
-                        } else {
-                            known.join(", ")
-                        }
-                    ),
-                );
+                reader.error_with(join(path, "material"), || self.unknown(name));
                 None
             }
         }
     }
 
+    /// The message for an unknown material name: `no material named "glas"; did you mean
+    /// "glass"? (defined: floor, glass, red)`.
+    fn unknown(&self, name: &str) -> String {
+        let guess = nearest(name, self.names)
+            .map(|g| format!("; did you mean \"{}\"?", shown(g)))
+            .unwrap_or_default();
+        let mut first: Vec<&str> = self.names.iter().map(|s| s.as_str()).collect();
+        let n = first.len();
+        if n > LISTED_MATERIALS {
+            first.select_nth_unstable(LISTED_MATERIALS - 1);
+            first.truncate(LISTED_MATERIALS);
+        }
+        first.sort_unstable();
+        let list: Vec<String> = first.iter().map(|s| shown(s)).collect();
+        let defined = if n == 0 {
+            "defined: none".to_string()
+        } else if n <= LISTED_MATERIALS {
+            format!("defined: {}", list.join(", "))
+        } else {
+            format!("{n} defined: {}, …", list.join(", "))
+        };
+        format!("no material named \"{}\"{guess} ({defined})", shown(name))
+    }
+
     fn name_of(&self, mi: usize) -> String {
-        match self.index.iter().find(|(_, &v)| v == mi) {
-            Some((name, _)) => name.clone(),
-            None => String::new(),
+        self.names.get(mi).cloned().unwrap_or_default()
+    }
+}
+
+/// Names longer than this are cut in messages (and not matched for a suggestion).
+const SHOWN_NAME: usize = 64;
+
+/// `name`, cut to `SHOWN_NAME` characters (and an ellipsis).
+fn shown(name: &str) -> String {
+    match name.char_indices().nth(SHOWN_NAME) {
+        Some((i, _)) => format!("{}…", &name[..i]),
+        None => name.to_string(),
+    }
+}
+
+/// The defined name nearest to `name` by edit distance (Levenshtein, on characters), if it is
+/// near enough to be a typo: at most a third of the name's length apart (and at least 1). Ties
+/// go to the name first in sorted order, so the suggestion does not depend on the file's order.
+fn nearest<'n>(name: &str, names: &'n [String]) -> Option<&'n str> {
+    let a: Vec<char> = name.chars().collect();
+    if a.len() > SHOWN_NAME {
+        return None;
+    }
+    let limit = (a.len() / 3).max(1);
+    let mut best: Option<(usize, &str)> = None;
+    let mut prev = Vec::new();
+    let mut cur = Vec::new();
+    for cand in names {
+        let bound = best.map_or(limit, |(d, _)| d);
+        let b: Vec<char> = cand.chars().collect();
+        if a.len().abs_diff(b.len()) > bound {
+            continue;
+        }
+        // One row of the distance table at a time; stop as soon as a row exceeds the bound.
+        prev.clear();
+        prev.extend(0..=b.len());
+        let mut over = false;
+        for (i, &ca) in a.iter().enumerate() {
+            cur.clear();
+            cur.push(i + 1);
+            for (j, &cb) in b.iter().enumerate() {
+                let sub = prev[j] + usize::from(ca != cb);
+                cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
+            }
+            std::mem::swap(&mut prev, &mut cur);
+            if prev.iter().min().is_some_and(|&m| m > bound) {
+                over = true;
+                break;
+            }
+        }
+        let d = prev[b.len()];
+        if over || d > bound {
+            continue;
+        }
+        let better = match best {
+            None => true,
+            Some((bd, bn)) => d < bd || (d == bd && cand.as_str() < bn),
+        };
+        if better {
+            best = Some((d, cand));
         }
     }
+    best.map(|(_, n)| n)
 }
 
 /// What the head read, handed to the kind's reader and to the finish.
@@ -192,7 +269,7 @@ fn read_head<'v>(
         object: b.objects.len() as u32,
         material,
         see_through,
-        errors_before: reader.errors.len(),
+        errors_before: reader.error_count(),
         prims_before: b.prims.len(),
         path,
         map,
@@ -232,7 +309,7 @@ fn finish(
     });
     b.info.push(info);
     // An object with an error adds no primitives the tracer could reach: the scene is rejected.
-    if reader.errors.len() > h.errors_before {
+    if reader.error_count() > h.errors_before {
         b.prims.truncate(h.prims_before);
     }
 }

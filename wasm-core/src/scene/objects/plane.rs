@@ -1,5 +1,6 @@
 //! The plane reader: a `point` on it and its `normal` (any length but zero; stored unit length).
-//! A plane is thin: a surface with no inside. It is unbounded, so it does not widen the bounds.
+//! A plane is thin: a surface with no inside. It is unbounded, so it does not widen the bounds;
+//! its point must lie within `MAX_DISTANCE` of the eye (`scene::limits`), like all geometry.
 
 use super::{Builder, Head, Surface};
 use crate::geometry::{Prim, Shape};
@@ -24,6 +25,10 @@ pub fn read(reader: &mut Reader, b: &mut Builder, h: &Head, info: &mut ObjectInf
         }
         None => None,
     };
+    let point = point.filter(|&p| {
+        b.limits
+            .near_eye(reader, &h.at("point"), p, 0.0, "the point lies")
+    });
     if let (Some(p), Some(n)) = (point, normal) {
         let n = WorldV3::from(n).normalize();
         b.prims.push(Prim {

@@ -1,9 +1,10 @@
-//! The sphere reader: `center` and `radius` (> 0, and still > 0 in the tracer's precision).
-//! A sphere is always thick: it has an inside.
+//! The sphere reader: `center` and `radius` (> 0, and from `MIN_SIZE` up; the whole sphere
+//! within `MAX_DISTANCE` of the eye: `scene::limits`). A sphere is always thick: it has an inside.
 
 use super::{Builder, Head, Surface};
 use crate::geometry::{Prim, Shape};
 use crate::real::Real;
+use crate::scene::limits;
 use crate::scene::reader::Reader;
 use crate::scene::ObjectInfo;
 
@@ -17,12 +18,26 @@ pub fn read(reader: &mut Reader, b: &mut Builder, h: &Head, info: &mut ObjectInf
         .field(reader, "radius")
         .and_then(|x| reader.number(x, &h.at("radius")));
     let radius = match radius {
-        Some(r) if r > 0.0 && (r as Real) > 0.0 => Some(r),
+        Some(r) if r > 0.0 && (r as Real) > 0.0 => {
+            limits::big_enough(reader, &h.at("radius"), r, "the radius").then_some(r)
+        }
         Some(_) => {
             reader.error(h.at("radius"), "must be > 0");
             None
         }
         None => None,
+    };
+    // Within reach of the eye, and placeable by the file's precision (`scene::limits`).
+    let (center, radius) = match (center, radius) {
+        (Some(c), Some(r))
+            if b.limits
+                .near_eye(reader, &h.at("center"), c, r, "the sphere reaches")
+                && limits::placeable(reader, &h.at("center"), limits::reach(&[c]) + r, r) =>
+        {
+            (Some(c), Some(r))
+        }
+        (Some(_), Some(_)) => (None, None),
+        other => other,
     };
     if let (Some(c), Some(r)) = (center, radius) {
         b.prims.push(Prim {

@@ -1,8 +1,10 @@
 //! The lone-triangle reader: `vertices`, three [x, y, z] points, counter-clockwise seen from the
-//! front. A lone triangle is thin, and a degenerate one (no area) is an error, not a warning: it
-//! would be the whole object.
+//! front. A lone triangle is thin, and a degenerate one (no area), or one below the smallest size
+//! (`scene::limits`), is an error, not a warning: it would be the whole object.
 
 use super::{Builder, Head, Surface};
+use crate::real::WorldV3;
+use crate::scene::limits;
 use crate::scene::reader::{index, Reader};
 use crate::scene::ObjectInfo;
 
@@ -30,13 +32,21 @@ pub fn read(reader: &mut Reader, b: &mut Builder, h: &Head, info: &mut ObjectInf
                 None
             }
         });
+    let verts = verts.filter(|vs| {
+        let size = limits::longest_edge([0, 1, 2].map(|k| WorldV3::from(vs[k])));
+        b.limits.all_near_eye(reader, &vp, vs)
+            && limits::placeable(reader, &vp, limits::reach(vs), size)
+    });
     if let Some(vs) = verts {
-        let degenerate = b.triangles(h.object, &vs, &[[0, 1, 2]]);
-        if !degenerate.is_empty() {
+        let skipped = b.triangles(h.object, &vs, &[[0, 1, 2]]);
+        if !skipped.degenerate.is_empty() {
             reader.error(
                 &vp,
                 "the triangle is degenerate (its vertices are collinear or repeated)",
             );
+        } else if !skipped.tiny.is_empty() {
+            let size = limits::longest_edge([0, 1, 2].map(|k| WorldV3::from(vs[k])));
+            reader.error(&vp, limits::too_small("the triangle's longest edge", size));
         }
         info.vertices = Some(vs);
     }

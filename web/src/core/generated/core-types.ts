@@ -62,6 +62,8 @@ export interface TracerOptions {
   epsilon?: number;
   offset?: OffsetMethod;
   terms?: Partial<TermSwitches>;
+  max_rays_per_pixel?: number;
+  max_rays_per_frame?: number;
 }
 
 /** The render settings a tree was traced with (and `scene_info().render`). */
@@ -70,6 +72,10 @@ export interface RenderSettings {
   min_contribution: number;
   epsilon: number;
   offset: OffsetMethod;
+  /** Rays a pixel may cast (docs/scene-format.md, `render`). */
+  max_rays_per_pixel?: number;
+  /** Rays a frame may cast, shared out evenly over its pixels. */
+  max_rays_per_frame?: number;
 }
 
 /** A camera as written in the scene file (world coordinates, f64). */
@@ -154,7 +160,7 @@ export interface SceneInfo {
 export type RayKind = "primary" | "reflected" | "transmitted" | "shadow";
 
 export type PruneReason =
-  "max_depth" | "min_contribution" | "total_internal_reflection" | "light_behind_surface";
+  "max_depth" | "min_contribution" | "total_internal_reflection" | "light_behind_surface" | "ray_budget";
 
 export interface Refraction {
   beta: number;
@@ -184,6 +190,26 @@ export interface Hit {
   self_hit: boolean;
 }
 
+/** Why the closest-hit search did not take a candidate. */
+export type Rejected = "behind_origin" | "farther" | "beyond_light" | "too_close";
+
+/**
+ * Another surface a ray crosses, besides its closest hit: where, which object, and why the
+ * closest-hit search did not return it.
+ */
+export interface Candidate {
+  /** The ray parameter (distance along the unit direction; negative behind the origin). */
+  t: number;
+  point: Vec3;
+  object: number;
+  object_type: ObjectType;
+  triangle: number | null;
+  material: string;
+  /** The ray crosses the surface from its front (outward) side there. */
+  entering: boolean;
+  rejected: Rejected;
+}
+
 /** The amounts that add up to a node's `color`. */
 export interface Terms {
   emission: Vec3;
@@ -210,6 +236,13 @@ export interface RayNode {
   terms: Terms | null;
   pruned: PruneReason | null;
   children: RayNode[];
+  /**
+   * Cast rays only: the other surfaces the ray crosses (in front of its origin and behind it),
+   * sorted by `t`, at most 16; absent when not computed (a tree records at most 4,096).
+   */
+  candidates?: Candidate[];
+  /** How many crossings `candidates` left out (the ones farthest from the origin). */
+  candidates_left_off?: number;
   /** Shadow rays only: the light's index in the scene's `lights`. */
   light?: number;
   /** Shadow rays only: an object lies between the point and the light. */
@@ -222,8 +255,25 @@ export interface RayNode {
   pixel?: [number, number];
   rgb8?: [number, number, number];
   settings?: RenderSettings;
-  /** Root only: the tree stopped recording at `MAX_TREE_NODES` nodes (the pixel is unaffected). */
+  /**
+   * The tree stopped recording at 20,000 nodes (the pixel is unaffected): on the root, the
+   * tree is incomplete; on another node, some of its children were not recorded.
+   */
   truncated?: boolean;
+  /** Root only, on a truncated tree: the nodes traced but not recorded. */
+  omitted?: number;
+  /** Root only: the rays the pixel cast, every kind (pruned nodes are rays not cast). */
+  rays_cast?: number;
+  /**
+   * Root only: the pixel's ray budget; once it is spent the rays still to come are pruned
+   * `ray_budget`.
+   */
+  ray_budget?: number;
+  /**
+   * Root only: the pixel spent its budget (some ray was pruned `ray_budget`, whether or not
+   * the tree had room to record it).
+   */
+  budget_spent?: boolean;
 }
 
 /** What `trace_pixel` returns: the primary ray's node, with the root-only fields present. */
@@ -284,10 +334,14 @@ export interface WasmTracer {
   render_tile(x: number, y: number, w: number, h: number): Uint8Array;
   /** One byte per pixel of the tile: 1 where the pixel's ray tree has a self-intersection. */
   self_hit_mask(x: number, y: number, w: number, h: number): Uint8Array;
-  /** `[primary, reflected, transmitted, shadow]` rays cast by the last `render_tile`. */
+  /**
+   * `[primary, reflected, transmitted, shadow]` rays cast by the last `render_tile`, then the
+   * number of its pixels that spent their ray budget.
+   */
   last_counts(): Uint32Array;
   /**
-   * The pixel's ray tree (docs/ray-tree.md), in world coordinates; a pixel outside the image throws.
+   * The pixel's ray tree (docs/ray-tree.md), in world coordinates, at most 20,000 nodes and
+   * 8 MB; a pixel outside the image throws.
    * Returns the JSON of `RayTree`.
    * Throws the JSON of a `CoreError` (a string).
    */
