@@ -1,6 +1,7 @@
 import { defineConfig } from "@playwright/test";
 
-const port = 4319;
+// PW_PORT moves the server (two checkouts can run their suites side by side).
+const port = Number(process.env.PW_PORT ?? 4319);
 // PW_BASE_URL=http://127.0.0.1:5173/ runs the specs against an already running server (e.g. npm start).
 const external = process.env.PW_BASE_URL;
 
