@@ -5,8 +5,9 @@ import { expect, test, waitRendered } from "./fixtures";
 /**
  * A closed mirror box around a sphere that both reflects and transmits everything (specular 1,
  * transmission 1, ior 1): every hit on the sphere casts two children of full weight, the box lets
- * none escape, so each pixel's tree grows as 2^depth up to max_depth 64 (the native CLI needs 1.5 s
- * for one pixel at depth 28; at 64 it never finishes).
+ * none escape, so without a ray budget each pixel's tree grows as 2^depth up to max_depth 64 (the
+ * native CLI needed 1.5 s for one pixel at depth 28; at 64 it never finished). With the budget a
+ * pixel stops at 5,000 rays, and the whole image still takes minutes in wasm.
  */
 const RUNAWAY_SCENE = {
   camera: { eye: [0, 0, 2.5], target: [0, 0, 0], up: [0, 1, 0], fov_y_deg: 60, width: 256, height: 256 },
@@ -32,11 +33,14 @@ test("a runaway scene does not stop the tab: the default lesson renders right af
   await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
   await expect(page.getByTestId("lesson-title")).toContainText("edited scene");
   await expect(image).toHaveAttribute("data-render-state", "rendering");
-  // The selected pixel's tree fails with a reason instead of freezing the tab: too large to show
-  // (the core's ray budget bounds it at ~150 MB of JSON) or, without a budget, past its deadline.
+  // The selected pixel's tree arrives, bounded by the core's ray budget (render.max_rays_per_pixel,
+  // 5,000 by default): its branches past the budget are `ray_budget` stubs, labelled and explained.
   const tree = page.getByTestId("ray-tree");
-  await expect(tree).toHaveAttribute("data-tree-state", "error", { timeout: 40_000 });
-  await expect(page.locator("#tree-status")).toContainText(/too large to show|longer than 20 s/);
+  await expect(tree).toHaveAttribute("data-tree-state", "ready", { timeout: 40_000 });
+  const stubs = tree.locator("[data-testid=ray-node][data-pruned=ray_budget]");
+  expect(await stubs.count()).toBeGreaterThan(0);
+  await expect(stubs.first().locator(".node-row").first()).toContainText("ray budget spent (5,000 rays)");
+  await expect(page.locator("#tree-status")).toContainText("5000 rays cast");
   console.log(`the runaway pixel's tree: ${await page.locator("#tree-status").textContent()}`);
   // The image really runs away: still rendering.
   await expect(image).toHaveAttribute("data-render-state", "rendering");

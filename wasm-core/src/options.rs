@@ -321,6 +321,16 @@ pub fn apply_overrides(
             format!("invalid JSON: {e}"),
         )]
     })?;
+    if !v.is_object() {
+        // The argument itself is at fault: name it, as a syntax error does.
+        return Err(vec![crate::diagnostics::Diagnostic::new(
+            "options",
+            format!(
+                "must be an object, found {}",
+                crate::scene::reader::type_name(&v)
+            ),
+        )]);
+    }
     let mut reader = Reader::default();
     let mut opts = base;
     opts.apply(&mut reader, &v, "");

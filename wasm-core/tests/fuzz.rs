@@ -74,8 +74,8 @@ fn fuzz_scene_format() {
         stats.accepted
     );
     println!(
-        "fuzz: render depth lowered by RENDER_DEPTH_CAP for {} scenes, by RENDER_WORK_CAP for {}; most rays for one pixel {}",
-        stats.depth_capped, stats.work_capped, stats.most_rays
+        "fuzz: every scene rendered at its own max_depth; ray budget lowered by RENDER_WORK_CAP for {} scenes; most rays for one pixel {}",
+        stats.budget_lowered, stats.most_rays
     );
     println!(
         "fuzz: objects in loaded scenes: {:?}; set_options tried on {}, set_camera on {}",
@@ -148,10 +148,10 @@ fn fuzz_scene_format() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Known findings: minimal reproducers of what the fuzzer found that src/ does not handle yet.
-// Each asserts the behaviour the format promises, so each fails today; they are ignored so that
-// the default run stays green. Run them with `cargo test --release --test fuzz -- --ignored`,
-// and move one out of the ignored set (and set its `KNOWN_*` tolerance to false) once fixed.
+// Findings: minimal reproducers of what the fuzzer found, each asserting the behaviour the format
+// promises. Each failed when it was found (they ran as ignored tests, tolerated by the run through
+// `KNOWN_*` switches); all are fixed now and run in every `cargo test`. A new finding goes here
+// as an ignored `known_*` test with its switch, until src/ handles it.
 
 fn scene_with(materials: &str, objects: &str) -> String {
     format!(
@@ -165,7 +165,6 @@ fn scene_with(materials: &str, objects: &str) -> String {
 }
 
 #[test]
-#[ignore = "known finding: syntax errors right after a newline have column 0"]
 fn known_syntax_error_columns_are_1_based() {
     let r = validate("{\"camera\": \"\n\"}");
     let d = &r.errors[0];
@@ -178,7 +177,6 @@ fn known_syntax_error_columns_are_1_based() {
 }
 
 #[test]
-#[ignore = "known finding: a key written with an escape is located at its parent"]
 fn known_escaped_keys_are_located() {
     let src = scene_with(
         "{\n    \"m\": {\"diffuse\": 1},\n    \"tab\\there\": {\"diffuse\": 1}\n  }",
@@ -196,7 +194,6 @@ fn known_escaped_keys_are_located() {
 }
 
 #[test]
-#[ignore = "known finding: a duplicated key is accepted, and its errors point at the first copy"]
 fn known_duplicate_keys_are_reported_where_they_are() {
     let src = "{\n\"camera\": 1,\n\"camera\": 2,\n\"objects\": []\n}";
     let r = validate(src);
@@ -212,7 +209,6 @@ fn known_duplicate_keys_are_reported_where_they_are() {
 }
 
 #[test]
-#[ignore = "known finding: set_options of a non-object reports an error without a path"]
 fn known_option_errors_have_a_path() {
     let mut s = raytree::Session::new(&scene_with(
         r#"{"m": {"diffuse": 1}}"#,
@@ -231,7 +227,6 @@ fn known_option_errors_have_a_path() {
 }
 
 #[test]
-#[ignore = "known finding: an unknown top-level key \"\" is reported with the root's empty path"]
 fn known_an_empty_top_level_key_has_a_path() {
     let src = "{\"camera\": {\"eye\": [0, 0, 5], \"target\": [0, 0, 0], \"up\": [0, 1, 0], \"fov_y_deg\": 45, \"width\": 4, \"height\": 3},\n\"objects\": [],\n\"\": 0}";
     let r = validate(src);
@@ -264,7 +259,6 @@ fn big_mesh(n: usize, bad_index: bool) -> String {
 }
 
 #[test]
-#[ignore = "known finding: locating the diagnostics of a large file costs ~70 bytes of heap per input byte and ~0.6 s per megabyte"]
 fn known_large_files_stay_within_the_memory_bound() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     // One million positions (the format allows four): 12 MB of text, one bad index.
@@ -286,7 +280,6 @@ fn known_large_files_stay_within_the_memory_bound() {
 }
 
 #[test]
-#[ignore = "known finding: until the per-pixel ray budget lands, one pixel may cast 2^max_depth rays"]
 fn known_one_pixel_casts_a_bounded_number_of_rays() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     // A glass sphere in a room of six mirrors; no weight ever decays, so each hit on the sphere

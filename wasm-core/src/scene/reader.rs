@@ -33,7 +33,11 @@ pub struct Reader {
 /// The path of member `key` of the value at `path` (`a.b`). Built by hand, not by `format!`:
 /// every field read makes one, and a scene of 100,000 objects spent a fifth of its validation
 /// in the formatting machinery.
+///
+/// An empty key is written `""`, so that a member named `""` has a path of its own and is not
+/// mistaken for the object holding it (json_locate builds member paths with this function too).
 pub fn join(path: &str, key: &str) -> String {
+    let key = if key.is_empty() { "\"\"" } else { key };
     if path.is_empty() {
         return key.to_string();
     }
@@ -66,7 +70,7 @@ pub fn index(path: &str, i: usize) -> String {
     s
 }
 
-fn type_name(v: &Value) -> &'static str {
+pub fn type_name(v: &Value) -> &'static str {
     match v {
         Value::Null => "null",
         Value::Bool(_) => "a boolean",

@@ -269,8 +269,28 @@ fn render_settings(deep: bool) -> BoxedStrategy<J> {
         ),
         proptest::option::weighted(0.3, select(vec!["robust", "fixed", "none"]).prop_map(s)),
         proptest::option::weighted(0.2, terms),
+        proptest::option::weighted(
+            0.15,
+            prop_oneof![
+                Just(int(1)),
+                Just(int(0)),
+                Just(f(-1.0)),
+                Just(f(2.5)),
+                Just(f(1e12)),
+                (1..20_000u64).prop_map(int)
+            ],
+        ),
+        proptest::option::weighted(
+            0.1,
+            prop_oneof![
+                Just(int(1)),
+                Just(int(0)),
+                Just(f(1e30)),
+                (1..10_000_000u64).prop_map(int)
+            ],
+        ),
     )
-        .prop_map(|(d, mc, eps, off, terms)| {
+        .prop_map(|(d, mc, eps, off, terms, per_pixel, per_frame)| {
             let mut m = Vec::new();
             let mut put = |k: &str, v: Option<J>| {
                 if let Some(v) = v {
@@ -281,6 +301,8 @@ fn render_settings(deep: bool) -> BoxedStrategy<J> {
             put("min_contribution", mc);
             put("epsilon", eps);
             put("offset", off);
+            put("max_rays_per_pixel", per_pixel);
+            put("max_rays_per_frame", per_frame);
             put(
                 "terms",
                 terms.map(|t| {
@@ -748,6 +770,8 @@ fn key() -> BoxedStrategy<String> {
         "eye",
         "width",
         "max_depth",
+        "max_rays_per_pixel",
+        "max_rays_per_frame",
         "terms",
         "shadows",
         "camera",

@@ -208,10 +208,12 @@ impl Writer {
                         self.push(",");
                     }
                     self.newline(depth + 1);
+                    // Paths write an empty key as `""`, as the core's reader::join does.
+                    let name = if key.is_empty() { "\"\"" } else { key.as_str() };
                     let child = if path.is_empty() {
-                        key.clone()
+                        name.to_string()
                     } else {
-                        format!("{path}.{key}")
+                        format!("{path}.{name}")
                     };
                     if self.record {
                         if !seen.insert(key.as_str()) {

@@ -36,48 +36,48 @@ const HARD_MEMORY_CAP: usize = 4 << 30;
 /// An input still running after this long is printed and the run is stopped.
 const HANG_LIMIT: Duration = Duration::from_secs(120);
 
-/// TEMPORARY, lift when the core's per-pixel ray budget lands. Until then a valid scene whose
-/// weights never decay (`specular` and `transmission` 1, `min_contribution` 0) casts up to
-/// (lights + 1)·2^(max_depth+1) rays per pixel, and `max_depth` may be 64: such a pixel would run
-/// for ages. The fuzzer loads every scene as written but renders with `max_depth` clamped to
-/// this, and lower still (below) when the estimated work of a pixel is too large.
-pub const RENDER_DEPTH_CAP: u32 = 12;
-/// TEMPORARY, as above: the most intersection tests (estimated as rays × (unbounded primitives +
-/// log2 of the bounded ones)) one rendered pixel may ask for before its depth is lowered further.
-pub const RENDER_WORK_CAP: f64 = (1u64 << 24) as f64;
+/// The most intersection tests (estimated as rays × (unbounded primitives + log2 of the bounded
+/// ones)) one rendered pixel may ask for. Every scene renders at its own `max_depth`: the core's
+/// ray budget (`render.max_rays_per_pixel`, 5,000 by default) bounds a pixel whose weights never
+/// decay. Only a scene whose budget times its cost per ray passes this cap (thousands of loose
+/// planes at the default budget) is rendered with a lower `max_rays_per_pixel`, counted in the
+/// report: the budget, not the fuzzer, is what keeps such a pixel finite.
+pub const RENDER_WORK_CAP: f64 = (1u64 << 26) as f64;
 
 // ---------------------------------------------------------------------------------------------
-// Known findings the default run tolerates, each reported; set it to false once src/ is fixed.
+// Findings the default run can tolerate while src/ is being fixed, each counted in the report.
+// All five below were found by this fuzzer and are fixed (false): their reproducers run as the
+// `known_*` tests in tests/fuzz.rs. A new finding gets a switch set to true until it is fixed.
 
 /// A syntax error right after a newline (a raw newline inside a string, text cut after a line
 /// break) has column 0: serde_json's convention, passed through, where `Diagnostic` promises
 /// 1-based positions. Minimal input: `"\n` (a quote, a newline).
-pub const KNOWN_SYNTAX_COLUMN_ZERO: bool = true;
+pub const KNOWN_SYNTAX_COLUMN_ZERO: bool = false;
 pub static KNOWN_SYNTAX_COLUMN_ZERO_SEEN: AtomicU64 = AtomicU64::new(0);
 
 /// A diagnostic under a key written with an escape other than `\"` and `\\` (`"tab\there"`,
 /// `"\u0001"`) is placed on its parent's line: json_locate keeps the escape's letter (`t`, `u`)
 /// instead of decoding it, so the key it records is not the key the path names.
-pub const KNOWN_ESCAPED_KEY_LINES: bool = true;
+pub const KNOWN_ESCAPED_KEY_LINES: bool = false;
 pub static KNOWN_ESCAPED_KEY_LINES_SEEN: AtomicU64 = AtomicU64::new(0);
 
 /// A key written twice in one object is accepted without a word; the parser keeps the last
 /// value, but diagnostics about it are placed on the first occurrence's line (json_locate keeps
 /// the first position of a path). Minimal input: `{"camera": 1,\n"camera": 2}`, whose error
 /// `camera: must be an object, found a number` is placed on line 1, the `1` it is not about.
-pub const KNOWN_DUPLICATE_KEY_LINES: bool = true;
+pub const KNOWN_DUPLICATE_KEY_LINES: bool = false;
 pub static KNOWN_DUPLICATE_KEY_LINES_SEEN: AtomicU64 = AtomicU64::new(0);
 
 /// A top-level key that is the empty string gets the empty path, the root's: an unknown `""`
 /// field is reported as `scene: unknown field …` on line 1, not at its key. Minimal input:
 /// `{"camera": …, "objects": [],\n"": 0}`.
-pub const KNOWN_EMPTY_TOP_KEY: bool = true;
+pub const KNOWN_EMPTY_TOP_KEY: bool = false;
 pub static KNOWN_EMPTY_TOP_KEY_SEEN: AtomicU64 = AtomicU64::new(0);
 
 /// `set_options` with JSON that is not an object (`5`, `[]`), or with a `""` key, reports an
 /// error with the empty path and no position, which `Display` shows as `scene: must be an
 /// object, found a number`: neither a path nor the right place (the scene is fine).
-pub const KNOWN_OPTIONS_ROOT_PATHLESS: bool = true;
+pub const KNOWN_OPTIONS_ROOT_PATHLESS: bool = false;
 pub static KNOWN_OPTIONS_ROOT_PATHLESS_SEEN: AtomicU64 = AtomicU64::new(0);
 
 /// Whether `path` is `prefix` or lies under it.
@@ -230,8 +230,8 @@ enum CoreRun {
         option_errors: Vec<Diagnostic>,
         camera_errors: Vec<Diagnostic>,
         kinds: Vec<&'static str>,
-        scene_depth: u32,
-        depth: u32,
+        scene_budget: u32,
+        budget: u32,
         pixel: [u8; 3],
         tree_rgb8: Option<[u8; 3]>,
         tree_nan: Option<String>,
@@ -245,8 +245,7 @@ pub struct Stats {
     pub syntax: u64,
     pub refused: u64,
     pub accepted: u64,
-    pub depth_capped: u64,
-    pub work_capped: u64,
+    pub budget_lowered: u64,
     pub kinds: BTreeMap<&'static str, u64>,
     pub first_errors: BTreeMap<String, u64>,
     pub slowest: (Duration, String),
@@ -357,8 +356,8 @@ pub fn run_case(input: &gen::Input) -> Result<(), String> {
             option_errors,
             camera_errors,
             kinds,
-            scene_depth,
-            depth,
+            scene_budget,
+            budget,
             pixel,
             tree_rgb8,
             tree_nan,
@@ -368,12 +367,14 @@ pub fn run_case(input: &gen::Input) -> Result<(), String> {
             for k in kinds {
                 *st.kinds.entry(k).or_default() += 1;
             }
-            if depth < scene_depth {
-                if depth == scene_depth.min(RENDER_DEPTH_CAP) {
-                    st.depth_capped += 1;
-                } else {
-                    st.work_capped += 1;
-                }
+            if budget < scene_budget {
+                st.budget_lowered += 1;
+            }
+            // The budget holds: a pixel casts at most its budget (the frame's share may be lower).
+            if rays > budget as u64 {
+                return Err(format!(
+                    "a pixel cast {rays} rays, over its budget of {budget}"
+                ));
             }
             st.most_rays = st.most_rays.max(rays);
             check_paths(input, &warnings, "warning")?;
@@ -419,14 +420,16 @@ fn thread_cpu() -> Option<Duration> {
     Some(Duration::from_nanos(ns))
 }
 
-/// The depth the fuzzer renders a loaded scene at (see `RENDER_DEPTH_CAP`).
-pub fn render_depth(max_depth: u32, lights: usize, loose: usize, prims: usize) -> u32 {
+/// The per-pixel ray budget the fuzzer renders a loaded scene with: the scene's own, lowered
+/// only as far as `RENDER_WORK_CAP` requires.
+pub fn render_budget(budget: u32, loose: usize, prims: usize) -> u32 {
     let per_ray = loose as f64 + 4.0 + (prims as f64 + 1.0).log2();
-    let mut d = max_depth.min(RENDER_DEPTH_CAP);
-    while d > 0 && 2f64.powi(d as i32 + 1) * (lights as f64 + 1.0) * per_ray > RENDER_WORK_CAP {
-        d -= 1;
+    let most = (RENDER_WORK_CAP / per_ray).max(1.0);
+    if budget as f64 > most {
+        most as u32
+    } else {
+        budget
     }
-    d
 }
 
 fn core_run(input: &gen::Input) -> Result<CoreRun, String> {
@@ -452,19 +455,14 @@ fn core_run(input: &gen::Input) -> Result<CoreRun, String> {
             camera_errors = e;
         }
     }
-    let scene_depth = s.options.max_depth;
-    let depth = render_depth(
-        scene_depth,
-        s.scene.lights.len(),
-        s.scene.loose.len(),
-        s.scene.prims.len(),
-    );
-    if depth < scene_depth {
-        // Overrides replace each other, so the clamp goes on top of the ones in effect.
+    let scene_budget = s.options.max_rays_per_pixel;
+    let budget = render_budget(scene_budget, s.scene.loose.len(), s.scene.prims.len());
+    if budget < scene_budget {
+        // Overrides replace each other, so the lower budget goes on top of the ones in effect.
         let mut o = options.unwrap_or_else(|| Value::Object(Default::default()));
-        o["max_depth"] = depth.into();
+        o["max_rays_per_pixel"] = budget.into();
         s.set_options(&o.to_string())
-            .map_err(|e| format!("set_options refused a max_depth of {depth}: {e:?}"))?;
+            .map_err(|e| format!("set_options refused a max_rays_per_pixel of {budget}: {e:?}"))?;
     }
     let (w, h) = (s.width(), s.height());
     let (cx, cy) = (w / 2, h / 2);
@@ -489,8 +487,8 @@ fn core_run(input: &gen::Input) -> Result<CoreRun, String> {
         option_errors,
         camera_errors,
         kinds: s.scene.object_info.iter().map(|o| o.kind.name()).collect(),
-        scene_depth,
-        depth,
+        scene_budget,
+        budget,
         pixel: [px[0], px[1], px[2]],
         tree_rgb8: tree.rgb8,
         tree_nan,
@@ -535,7 +533,8 @@ fn check_api_errors(
         if d.path.is_empty() {
             return Err(format!("{call}({arg:?}): an error without a path: {d:?}"));
         }
-        if !resolves(&wrapped, &d.path, true) {
+        // The argument's own name (`options`) is the path of an error about the whole of it.
+        if d.path != syntax_path && !resolves(&wrapped, &d.path, true) {
             return Err(format!(
                 "{call}({arg:?}): error path `{}` names nothing in the argument: {d}",
                 d.path
@@ -656,7 +655,9 @@ fn resolves(v: &Value, rest: &str, root: bool) -> bool {
                 }
             };
             m.iter().any(|(k, x)| {
-                r.strip_prefix(k.as_str()).is_some_and(|after| {
+                // A path writes an empty key as `""` (reader::join).
+                let k = if k.is_empty() { "\"\"" } else { k.as_str() };
+                r.strip_prefix(k).is_some_and(|after| {
                     (after.is_empty() || after.starts_with(['.', '['])) && resolves(x, after, false)
                 })
             }) || FIELDS.contains(&r)
