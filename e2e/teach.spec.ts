@@ -29,7 +29,7 @@ const lessonJson = (id: string): LessonJson =>
 
 type Lab = {
   rayTreeLab: {
-    tree(): { hit: { object: number } | null } | null;
+    tree(): { hit: { object: number } | null; candidates?: { t: number }[] } | null;
     stepper(): {
       step: number | null;
       current: string | null;
@@ -626,4 +626,28 @@ test("the rays drawn over the image and the inspection view hide and show again 
   expect(await visibility()).toBe("hidden");
   await toggle.click();
   expect(await visibility()).toBe("visible");
+});
+
+// ---------------------------------------------------------------------------------------------- candidates
+test("ray-casting: the selected ray lists the crossings the closest-hit search rejected, with their t", async ({
+  page,
+}) => {
+  const l = lessonJson("ray-casting");
+  await page.goto("./?lesson=ray-casting");
+  await waitRendered(page);
+  await waitTree(page, l.pixel);
+  // The lesson's pixel is selected: its primary ray hits red sphere #1 first.
+  const details = page.locator("#node-details");
+  await expect(details).toContainText("red sphere #1");
+  const labels = await details.locator("dt code").allTextContents();
+  expect(labels).toContain("candidates");
+  const dd = details.locator("dt:has(code:text-is('candidates')) + dd");
+  // The core's candidates (the same ray, its t values): leaving red #1, then blue #0 in and out.
+  await expect(dd).toContainText(/t = 7\.21\d?: blue sphere #0, entering — farther/);
+  await expect(dd).toContainText(/t = 8\.71\d?: blue sphere #0, leaving — farther/);
+  await expect(dd).toContainText(/t = 5\.34\d?: red sphere #1, leaving — farther/);
+  // And what the page shows is what the tree JSON holds: no maths in the UI.
+  const tree = await page.evaluate(() => (window as unknown as Lab).rayTreeLab.tree());
+  const ts = (tree?.candidates ?? []).map((c) => c.t.toPrecision(4));
+  expect(ts).toEqual(expect.arrayContaining(["7.215", "8.716"]));
 });
