@@ -10,13 +10,14 @@
 //  5. times POV-Ray 3.7 on the same scenes (`raytree export-pov`; its own "Trace Time"),
 //     installing Debian's povray with apt-get when it is missing;
 //  6. compares the images (native, wasm, wasm SIMD) and profiles the native CLI with perf;
-//  7. writes docs/performance.md (and target/bench-scenes/results.json).
+//  7. writes docs/performance.md (and target/bench-scenes/results.json);
+//  8. runs the Embree comparison on the mesh scenes (scripts/bench-embree.mjs) unless --no-embree.
 // Every figure is the median of --runs rounds (default 3); in a round every contender renders
 // --frames frames in a row (default 3; after --warmup untimed frames in Chromium, default 3) and
 // counts its fastest, the usual defence of a timing against a noisy machine, applied to all alike.
 // The load average is recorded around each round so noise from other jobs on the machine shows.
 // Usage: node scripts/bench-perf.mjs [--runs N] [--frames N] [--warmup N] [--scenes a,b] [--no-build] [--no-profile] [--out FILE]
-//                                    [--wait-load L (default: cores; 0: never wait)] [--max-wait S] [--report-only]
+//                                    [--wait-load L (default: cores; 0: never wait)] [--max-wait S] [--report-only] [--no-embree]
 import { execFileSync, spawn, spawnSync } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import os from "node:os";
@@ -49,6 +50,7 @@ const only = flag("--scenes", "");
 const outDoc = path.resolve(root, flag("--out", "docs/performance.md"));
 const noBuild = has("--no-build");
 const noProfile = has("--no-profile");
+const noEmbree = has("--no-embree");
 // Rewrites docs/performance.md from target/bench-scenes/results.json without measuring again.
 const reportOnly = has("--report-only");
 // Before each round, wait (at most MAX_WAIT s) for the 1-minute load average to drop below this.
@@ -559,6 +561,23 @@ if (profile) {
     L.push("```");
     L.push("");
   }
+}
+// Embree as a contender on the mesh scenes: its own script, its own report (docs/performance-embree.md).
+if (!reportOnly && !noEmbree) {
+  const r = spawnSync(process.execPath, [path.join(root, "scripts", "bench-embree.mjs"), "--no-build"], {
+    stdio: ["ignore", "inherit", "inherit"],
+  });
+  if (r.status !== 0) log(`the Embree comparison failed (exit ${r.status}); see its output above`);
+}
+if (existsSync(path.join(root, "docs", "performance-embree.md"))) {
+  L.push("## Against Embree (meshes, closest hit, one thread)");
+  L.push("");
+  L.push(
+    "The mesh scenes' primary rays and one mirror bounce through this tracer's closest-hit search and through Intel Embree's " +
+      "`rtcIntersect1`/`4`/`16`, with the hits checked ray by ray: [docs/performance-embree.md](performance-embree.md) " +
+      "(`npm run bench:embree`, also run by this benchmark unless `--no-embree`).",
+  );
+  L.push("");
 }
 const notes = path.join(root, "docs", "performance-notes.md");
 if (existsSync(notes)) {

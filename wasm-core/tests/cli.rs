@@ -953,3 +953,74 @@ fn a_bad_size_flag_is_named_as_the_flag() {
         "{err}"
     );
 }
+
+/// `export-rays` writes every pixel's primary ray and the tracer's own closest hit for it (the
+/// same hit the pixel's tree shows), then one mirror bounce per hit; a non-triangle scene is
+/// refused with the object named.
+#[test]
+fn export_rays_writes_the_rays_and_the_trees_own_hits() {
+    let scene = tmp("export-rays-box.json");
+    std::fs::write(
+        &scene,
+        r#"{"camera": {"eye": [0.3, 0.4, 4], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 50, "width": 12, "height": 9},
+            "lights": [{"position": [2, 3, 4], "color": 1}],
+            "materials": {"m": {"diffuse": 0.5, "specular": 0.5}},
+            "objects": [{"type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "material": "m"}]}"#,
+    )
+    .unwrap();
+    let scene = scene.to_string_lossy().into_owned();
+    let out = tmp("export-rays-box.bin");
+    let o = ok(&[
+        "export-rays",
+        &scene,
+        "-o",
+        out.to_str().unwrap(),
+        "--bounce",
+        "--rounds",
+        "1",
+    ]);
+    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["triangles"], 12, "{report}");
+    let b = std::fs::read(&out).unwrap();
+    assert_eq!(&b[..8], b"RTRAYS1\0");
+    let u = |at: usize| u32::from_le_bytes(b[at..at + 4].try_into().unwrap());
+    let f = |at: usize| f32::from_le_bytes(b[at..at + 4].try_into().unwrap());
+    let (ntri, w, h, sets) = (u(8), u(12), u(16), u(20));
+    assert_eq!((ntri, w, h, sets), (12, 12, 9, 2));
+    let rays_at = 24 + 36 * ntri as usize;
+    let n = u(rays_at) as usize;
+    assert_eq!(n, 12 * 9);
+    let hits_at = rays_at + 4 + 28 * n;
+    let mut hit_count = 0;
+    for (x, y) in [(6, 4), (0, 0), (3, 7), (11, 8)] {
+        let i = y * 12 + x;
+        let tri = u(hits_at + 8 * i);
+        let t = f(hits_at + 8 * i + 4);
+        let tree: Value =
+            serde_json::from_slice(&ok(&["tree", &scene, "--pixel", &format!("{x},{y}")]).stdout)
+                .unwrap();
+        match tree["hit"].as_object() {
+            Some(hit) => {
+                assert_eq!(hit["triangle"].as_u64(), Some(tri as u64), "pixel {x},{y}");
+                let tt = hit["t"].as_f64().unwrap() as f32;
+                assert!((tt - t).abs() <= 1e-5 * tt, "pixel {x},{y}: {tt} vs {t}");
+                hit_count += 1;
+            }
+            None => assert_eq!(tri, u32::MAX, "pixel {x},{y} misses"),
+        }
+    }
+    assert!(hit_count >= 1);
+    // The bounce set: one ray per primary hit.
+    let primary_hits = (0..n).filter(|&i| u(hits_at + 8 * i) != u32::MAX).count();
+    assert_eq!(u(hits_at + 8 * n) as usize, primary_hits);
+    assert_eq!(
+        report["primary"]["hits"].as_u64(),
+        Some(primary_hits as u64)
+    );
+
+    let err = fails(&["export-rays", &classroom(), "-o", out.to_str().unwrap()]);
+    assert!(
+        err.contains("triangles only") && err.contains("objects["),
+        "{err}"
+    );
+}

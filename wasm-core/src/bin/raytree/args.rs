@@ -56,6 +56,11 @@ pub enum Cmd {
     Validate(ValidateArgs),
     /// Write the scene in POV-Ray 3.7's scene language (for the speed comparison)
     ExportPov(ExportPovArgs),
+    /// Write a mesh scene's triangles, its primary rays (and one mirror bounce) and this
+    /// tracer's hits, and print its closest-hit speed (for the Embree comparison)
+    ///
+    /// The file's layout is in src/bin/raytree/export_rays.rs; bench/embree-bench.c reads it.
+    ExportRays(ExportRaysArgs),
     /// Write a procedural benchmark scene (spheres, icosphere or torus meshes)
     Generate(GenerateArgs),
     /// Time scenes over a grid of settings against a reference image; mark the Pareto front
@@ -184,6 +189,29 @@ pub struct ExportPovArgs {
         allow_hyphen_values = true
     )]
     pub output: String,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+#[derive(Args, Debug)]
+pub struct ExportRaysArgs {
+    #[arg(value_name = "SCENE.json", help = SCENE_HELP)]
+    pub scene: String,
+    /// The ray file to write
+    #[arg(
+        short = 'o',
+        long,
+        value_name = "RAYS.bin",
+        required = true,
+        allow_hyphen_values = true
+    )]
+    pub output: String,
+    /// Add one mirror bounce of every primary ray that hits
+    #[arg(long)]
+    pub bounce: bool,
+    /// Timing rounds of the closest-hit queries, the best one reported
+    #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub rounds: u32,
     #[command(flatten)]
     pub overrides: Overrides,
 }

@@ -3,6 +3,7 @@
 
 mod args;
 mod bench;
+mod export_rays;
 mod generate;
 mod povray;
 mod tree_json;
@@ -104,6 +105,13 @@ fn run(command: Cmd) -> Result<(), String> {
             v["camera"]["height"] = scene.camera.spec.height.into();
             let out = &a.output;
             std::fs::write(out, povray::to_pov(&v)).map_err(|e| format!("{out}: {e}"))?;
+        }
+        Cmd::ExportRays(a) => {
+            let Loaded { scene, .. } = load_scene(&a.scene, &a.overrides)?;
+            println!(
+                "{}",
+                export_rays::export(&scene, a.bounce, &a.output, a.rounds)?
+            );
         }
         Cmd::Validate(a) => {
             let Loaded { scene, .. } = load_scene(&a.scene, &a.overrides)?;
