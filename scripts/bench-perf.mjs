@@ -236,6 +236,9 @@ try {
             counts: one.counts,
             tiles: one.tiles,
             loadMs: r.loadMs,
+            // The first frame of fresh workers (their wasm just compiled by V8's baseline tier,
+            // Liftoff, before hot functions are optimised): what a page load feels.
+            firstMs: r.warmup[0]?.ms,
           });
         }
       }
@@ -272,7 +275,14 @@ for (const s of scenes) {
   wasm[s.id] = {};
   for (const key of ["plain-1", "plain-2", "simd-1", "simd-2"]) {
     const xs = sm[key];
-    wasm[s.id][key] = { ...summary(xs), medianMs: summary(xs).ms, runs: xs, loadMs: median(xs.map((x) => x.loadMs)) };
+    const firsts = xs.map((x) => x.firstMs).filter((x) => Number.isFinite(x));
+    wasm[s.id][key] = {
+      ...summary(xs),
+      medianMs: summary(xs).ms,
+      runs: xs,
+      loadMs: median(xs.map((x) => x.loadMs)),
+      firstMs: firsts.length ? median(firsts) : undefined,
+    };
   }
   if (sm.pov) {
     pov[s.id] = { ...summary(sm.pov), cpu_ms: median(sm.pov.map((x) => x.cpu_ms)), threads: sm.pov[0].threads };
@@ -536,6 +546,22 @@ L.push("");
 L.push(
   "(Rays by kind are counted once per frame; \"M/s\" per kind is that kind's count over the whole frame time, so the kinds add up to the total.)",
 );
+L.push("");
+L.push("## The first frame after a page load");
+L.push("");
+L.push(
+  "The first full frame of freshly started workers (V8 compiles the wasm with its baseline tier, Liftoff, and optimises hot functions while the frame runs) against a warm frame, 2 workers, median of the rounds. Goal (issue 15): no worse than **1.5×** a warm frame.",
+);
+L.push("");
+L.push("| scene | build | first frame ms | warm frame ms | first ÷ warm | goal ≤ 1.5× |");
+L.push("|---|---|---:|---:|---:|---|");
+for (const s of scenes)
+  for (const simd of ["plain", "simd"]) {
+    const w = wasm[s.id]?.[`${simd}-2`];
+    if (!w || w.firstMs === undefined) continue;
+    const r = w.firstMs / w.ms;
+    L.push(`| ${s.id} | ${simd} | ${f1(w.firstMs)} | ${f1(w.ms)} | ${f2(r)} | ${r <= 1.5 ? "**met**" : `over by ${((r / 1.5 - 1) * 100).toFixed(0)} %`} |`);
+  }
 L.push("");
 L.push("## Image identity (512×512, per channel, 8-bit)");
 L.push("");
