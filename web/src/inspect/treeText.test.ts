@@ -1,5 +1,6 @@
 import { describe, expect, it } from "vitest";
 import type { RayNode } from "../core/types";
+import { detailRows } from "./rayDetails";
 import { findNode, flatten, num, prunedLabel } from "./treeText";
 
 function node(
@@ -71,5 +72,46 @@ describe("labels", () => {
     expect(num(2.856e-6, 3)).toBe("2.86e-6");
     expect(num(0)).toBe("0");
     expect(num(null)).toBe("—");
+  });
+});
+
+describe("the ray budget and the rejected candidates", () => {
+  const settings = {
+    max_depth: 64,
+    min_contribution: 0,
+    epsilon: 1e-4,
+    offset: "robust" as const,
+    max_rays_per_pixel: 5000,
+  };
+  it("labels a ray_budget stub with the pixel's budget", () => {
+    const stub = node("reflected", 9, [], { pruned: "ray_budget", direction: null });
+    expect(prunedLabel(stub, settings)).toBe("ray budget spent (5,000 rays)");
+    expect(prunedLabel(stub, null)).toBe("ray budget spent");
+  });
+  it("lists the candidates of the selected ray as the core recorded them, and explains a budget stub", () => {
+    const n = node("primary", 0, [], {
+      candidates: [
+        {
+          t: 7.2153,
+          point: [0, 0, 0],
+          object: 0,
+          object_type: "sphere",
+          triangle: null,
+          material: "blue",
+          entering: true,
+          rejected: "farther",
+        },
+      ],
+      candidates_left_off: 2,
+    });
+    const rows = detailRows(n, settings);
+    const row = rows.find(([names]) => names.includes("candidates"));
+    expect(row?.[1]).toBe(
+      "t = 7.215: blue sphere #0, entering — farther: a closer hit was found; and 2 more not listed",
+    );
+    const stub = detailRows(node("shadow", 3, [], { pruned: "ray_budget" }), settings);
+    expect(stub.find(([names]) => names.includes("pruned"))?.[1]).toMatch(
+      /^ray_budget: not cast \(this pixel had already cast its budget of 5,000 rays .*rays double at every bounce/,
+    );
   });
 });

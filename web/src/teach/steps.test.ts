@@ -238,3 +238,31 @@ describe("phases", () => {
     for (const c of calls.slice(1)) expect(c.phase).toBe("cast_child");
   });
 });
+
+describe("a pixel past its ray budget", () => {
+  // The TIR tree with its first reflected child and one shadow ray turned into `ray_budget` stubs,
+  // as the core records the rays a pixel no longer casts.
+  const t = structuredClone(tree) as RayTree;
+  t.settings = { ...t.settings, max_rays_per_pixel: 5000 };
+  const flat = flatten(t);
+  const child = flat.find((f) => f.node.kind === "reflected" && !f.node.pruned)?.node;
+  const shadow = flat.find((f) => f.node.kind === "shadow" && !f.node.pruned)?.node;
+  if (!child || !shadow) throw new Error("fixture: no reflected child or cast shadow ray");
+  Object.assign(child, { pruned: "ray_budget", children: [], hit: null, terms: null, color: [0, 0, 0] });
+  Object.assign(shadow, { pruned: "ray_budget", blocked: false, hit: null, color: [0, 0, 0] });
+  const { steps } = deriveSteps(t);
+
+  it("says the child was not cast because the budget was spent, not that it was called", () => {
+    const s = steps.filter((x) => x.title.startsWith("Pruned: ray budget spent"));
+    expect(s).toHaveLength(1);
+    expect(s[0]?.kind).toBe("prune");
+    expect(s[0]?.text).toMatch(/budget of 5000 rays \(render\.max_rays_per_pixel\).*double at every bounce/);
+    expect(nodeOrder(deriveSteps(t))).toEqual(flatten(t).map((f) => f.id));
+  });
+
+  it("says the light adds nothing, without calling the shadow ray blocked or lit", () => {
+    const s = steps.filter((x) => x.title.startsWith("Ray budget spent: no shadow ray"));
+    expect(s).toHaveLength(1);
+    expect(steps.some((x) => x.nodeId === s[0]?.nodeId && /blocked by|: lit$/.test(x.title))).toBe(false);
+  });
+});
