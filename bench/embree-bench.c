@@ -13,6 +13,7 @@
 // Build (scripts/bench-embree.mjs does it): cc -O2 -o embree-bench embree-bench.c -lembree3
 // Usage: embree-bench RAYS.bin [ROUNDS]
 #include <embree3/rtcore.h>
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -137,19 +138,55 @@ static int64_t *lanes(uint32_t n, uint32_t w, uint32_t h, int bw, int bh, int bl
 }
 
 typedef struct {
-  uint32_t same, edge, differ;
+  uint32_t same, edge, grazing, differ;
 } Agreement;
 
+static const float *verts; // the triangles, 9 floats each
+
+// Whether ray `r` passes within f32 rounding of an edge of triangle `tri`: the distance from the
+// ray's line to the edge's line (the edge function d·((a−o)×(b−o)), the quantity the watertight
+// test decides by, over the edge's length; in double precision on the f32 inputs) under 4 ulps of
+// the vertices' distance from the origin, the size of the rounding of the sheared coordinates.
+static int grazes(const float *r, uint32_t tri) {
+  if (tri == UINT32_MAX) return 0;
+  const float *p = verts + 9 * (size_t)tri;
+  for (int k = 0; k < 3; k++) {
+    const float *a = p + 3 * k, *b = p + 3 * ((k + 1) % 3);
+    double ax = a[0] - (double)r[0], ay = a[1] - (double)r[1], az = a[2] - (double)r[2];
+    double bx = b[0] - (double)r[0], by = b[1] - (double)r[1], bz = b[2] - (double)r[2];
+    double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+    double e = fabs(r[3] * cx + r[4] * cy + r[5] * cz);
+    double len = sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay) + (bz - az) * (bz - az));
+    double far = fmax(sqrt(ax * ax + ay * ay + az * az), sqrt(bx * bx + by * by + bz * bz));
+    if (len > 0 && e / len < 4 * far * FLT_EPSILON) return 1;
+  }
+  return 0;
+}
+
 // Ray by ray: the same triangle; another triangle at the same t (a shared edge or vertex, where
-// either is the closest hit); or a different hit.
+// either is the closest hit); a grazing ray, within rounding of an edge of the triangle one of
+// the two found (a silhouette edge, where f32 rounding decides hit or miss and
+// neither answer is wrong); or a different hit.
 static Agreement agree(const RaySet *s) {
-  Agreement a = {0, 0, 0};
+  Agreement a = {0, 0, 0, 0};
   for (uint32_t i = 0; i < s->n; i++) {
     if (s->eid[i] == s->id[i]) a.same++;
     else if (s->eid[i] != UINT32_MAX && s->id[i] != UINT32_MAX &&
              fabsf(s->et[i] - s->t[i]) <= 1e-5f * fmaxf(1.0f, s->t[i]))
       a.edge++;
-    else a.differ++;
+    else if (grazes(s->ray + 7 * (size_t)i, s->id[i]) || grazes(s->ray + 7 * (size_t)i, s->eid[i]))
+      a.grazing++;
+    else {
+      // Printed (the first few) so a difference can be looked at: which triangle each found, and where.
+      if (a.differ < 5) {
+        const float *r = s->ray + 7 * (size_t)i;
+        fprintf(stderr,
+                "embree-bench: ray %u (o %.9g %.9g %.9g, d %.9g %.9g %.9g): tracer triangle %d t %.9g, Embree triangle %d t %.9g\n",
+                i, r[0], r[1], r[2], r[3], r[4], r[5], s->id[i] == UINT32_MAX ? -1 : (int)s->id[i], s->t[i],
+                s->eid[i] == UINT32_MAX ? -1 : (int)s->eid[i], s->et[i]);
+      }
+      a.differ++;
+    }
   }
   return a;
 }
@@ -184,8 +221,8 @@ static void single_fn(RTCScene scene, RaySet *s, const int64_t *l, size_t np) {
 
 static void report(const char *name, RaySet *s, double secs, int first) {
   Agreement a = agree(s);
-  printf("%s\"%s\":{\"seconds\":%.9g,\"mrays_per_s\":%.6g,\"same\":%u,\"edge\":%u,\"differ\":%u}",
-         first ? "" : ",", name, secs, s->n / secs / 1e6, a.same, a.edge, a.differ);
+  printf("%s\"%s\":{\"seconds\":%.9g,\"mrays_per_s\":%.6g,\"same\":%u,\"edge\":%u,\"grazing\":%u,\"differ\":%u}",
+         first ? "" : ",", name, secs, s->n / secs / 1e6, a.same, a.edge, a.grazing, a.differ);
 }
 
 int main(int argc, char **argv) {
@@ -212,6 +249,7 @@ int main(int argc, char **argv) {
   unsigned *idx = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                           3 * sizeof(unsigned), ntri);
   rd(v, sizeof(float), 9 * (size_t)ntri, f);
+  verts = v;
   for (size_t i = 0; i < 3 * (size_t)ntri; i++) idx[i] = (unsigned)i;
   rtcCommitGeometry(g);
   rtcAttachGeometry(scene, g);

@@ -141,7 +141,8 @@ for (const s of scenes) {
     const r = { rays: info[set].rays, ours: median(ours[set]), embree: {}, agreement: {} };
     for (const c of Object.keys(emb[set])) {
       r.embree[c] = median(emb[set][c]);
-      r.agreement[c] = { same: last[set][c].same, edge: last[set][c].edge, differ: last[set][c].differ };
+      const g = last[set][c];
+      r.agreement[c] = { same: g.same, edge: g.edge, grazing: g.grazing, differ: g.differ };
     }
     row.sets[set] = r;
   }
@@ -180,21 +181,26 @@ L.push(
 );
 L.push("");
 L.push(
-  "| scene | triangles | rays | ours Mrays/s | Embree 1 | Embree 4 | Embree 16 | ours ÷ Embree 1 | ours ÷ Embree 4 | hits: same / other triangle at equal t / different |",
+  "| scene | triangles | rays | ours Mrays/s | Embree 1 | Embree 4 | Embree 16 | ours ÷ Embree 1 | ours ÷ Embree 4 | hits: same / other triangle at equal t / grazing an edge / different |",
 );
 L.push("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|");
 for (const r of results)
   for (const [set, v] of Object.entries(r.sets)) {
     const a = v.agreement.single;
     L.push(
-      `| ${r.id} ${set === "primary" ? `primary ${r.size}²` : "one mirror bounce"} | ${r.triangles.toLocaleString("en-US")} | ${v.rays.toLocaleString("en-US")} | ${f2(v.ours)} | ${f2(v.embree.single)} | ${f2(v.embree.packet4)} | ${v.embree.packet16 === undefined ? "—" : f2(v.embree.packet16)} | **${f2(v.ours / v.embree.single)}** | **${f2(v.ours / v.embree.packet4)}** | ${a.same.toLocaleString("en-US")} / ${a.edge} / ${a.differ} |`,
+      `| ${r.id} ${set === "primary" ? `primary ${r.size}²` : "one mirror bounce"} | ${r.triangles.toLocaleString("en-US")} | ${v.rays.toLocaleString("en-US")} | ${f2(v.ours)} | ${f2(v.embree.single)} | ${f2(v.embree.packet4)} | ${v.embree.packet16 === undefined ? "—" : f2(v.embree.packet16)} | **${f2(v.ours / v.embree.single)}** | **${f2(v.ours / v.embree.packet4)}** | ${a.same.toLocaleString("en-US")} / ${a.edge} / ${a.grazing} / ${a.differ} |`,
     );
   }
 L.push("");
 L.push(
   "**Agreement.** For every ray, Embree's closest hit is compared with the tracer's: the same triangle; another triangle at the same t " +
-    "(within 10⁻⁵ relative: a ray through a shared edge or vertex, where either triangle is the closest hit); or a different hit, which the run " +
-    `reports as a failure. This run: ${differ ? "**some rays differ** (see the table)" : "no ray differs"}.`,
+    "(within 10⁻⁵ relative: a ray through a shared edge or vertex, where either triangle is the closest hit); a **grazing** ray, one that passes " +
+    "within rounding of an edge of the triangle either found (the distance between the ray's line and the edge's, computed in double precision on " +
+    "the f32 inputs, under 4 ulps of the vertices' distance from the ray's origin): at a silhouette edge the two triangles that share it face opposite ways along the ray, so the watertight test's f32 sign " +
+    "decides between hitting both and missing both, and Embree and this tracer may round differently (checked in exact rational arithmetic on " +
+    "the first such rays: on the bunny, Embree hit a triangle the ray exactly misses; on the bunny and the icosphere, this tracer missed a " +
+    "triangle the ray exactly hits at 5·10⁻⁹ of its edge, and on the icosphere found the silhouette's next triangle 0.008 farther); or a " +
+    `different hit, which the run reports as a failure. This run: ${differ ? "**some rays differ** (see the table)" : "no ray differs"}.`,
 );
 L.push("");
 L.push(`Embree ${results[0]?.embree ?? "?"}; its build times (one thread): ${results.map((r) => `${r.id} ${Math.round(r.embree_build_ms)} ms`).join(", ")}.`);
