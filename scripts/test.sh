@@ -21,6 +21,9 @@ bash scripts/build-wasm.sh
 step "CLI build (reference images for the e2e tests)"
 cargo build --release --manifest-path wasm-core/Cargo.toml --bin raytree
 
+step "lesson:check (the built-in lessons and the example pack, on the CLI's trees; ~2 s)"
+node scripts/lesson-check.mjs --quiet lessons examples/lesson-pack
+
 step "tsc --noEmit"
 npx tsc --noEmit
 step "biome check"

@@ -17,6 +17,7 @@ import { simdPreference, workerName } from "../render/simd";
 import type { TeachHost, TeachState } from "../teach/host";
 import type { Lesson, LessonCatalog } from "../teach/lessons";
 import { withLessonSettings } from "../teach/lessonView";
+import { packParam } from "../teach/pack";
 
 /** What the problems panel lists; every list is shown under its own heading. */
 export interface Problems {
@@ -52,6 +53,8 @@ export class App implements InspectHost, TeachHost {
   readonly labState: LabState;
   /** ?simd=0 forces the plain wasm build, ?simd=1 the SIMD one; by default the workers detect it. */
   readonly simdPref: ReturnType<typeof simdPreference>;
+  /** ?lessons=URL: the lesson pack the page opened (teach/pack.ts); kept in every link. */
+  readonly packUrl: string | null;
   readonly workerCount: number;
   /** The main image's workers (two tiles in flight each: the next is queued when one finishes). */
   readonly renderPool: RenderPool;
@@ -75,6 +78,7 @@ export class App implements InspectHost, TeachHost {
     const lab = parseLabState(o.search);
     this.labState = lab.state;
     this.simdPref = simdPreference(o.search);
+    this.packUrl = packParam(o.search);
     this.workerCount = o.view.workers ?? Math.max(1, Math.min(8, navigator.hardwareConcurrency || 2));
     // Factories, not workers: a worker that traps, errors or overruns a deadline is replaced.
     const make = () => this.makeWorker();
@@ -169,7 +173,12 @@ export class App implements InspectHost, TeachHost {
 
   /** Rewrites the URL from the view and the labs' state (keeping ?simd= and the fragment). */
   writeUrl(): void {
-    let q = withParams(serializeState(this.view), labParams(this.labState));
+    let q = withParams(serializeState(this.view), [
+      ...labParams(this.labState),
+      ...(this.packUrl ? ([["lessons", this.packUrl]] as [string, string][]) : []),
+    ]);
+    // a pack's URL and lesson ids read as they are (":" and "/" need no escaping in a query)
+    q = q.replace(/%3A/gi, ":").replace(/%2F/gi, "/");
     // ?simd=0|1 (which wasm build the workers run) is not view state, but a link keeps it.
     if (this.simdPref !== "auto") q += `${q ? "&" : "?"}simd=${this.simdPref === "simd" ? 1 : 0}`;
     history.replaceState(null, "", `${location.pathname}${q}${location.hash}`);
@@ -188,8 +197,13 @@ export class App implements InspectHost, TeachHost {
     const want = this.view.lesson ?? this.catalog.defaultId;
     const found = this.catalog.lessons.find((l) => l.id === want) ?? null;
     if (found || this.view.lesson === null) return found;
+    const withheld = this.catalog.pack?.withheld.find((w) => w.id === this.view.lesson);
     this.addUrlProblem(
-      `lesson=${this.view.lesson}: there is no lessons/${this.view.lesson}/scene.json; showing the default lesson`,
+      withheld
+        ? `lesson=${this.view.lesson}: the lesson pack's lesson is withheld (${withheld.reasons[0] ?? "it does not check"}); showing the default lesson`
+        : this.view.lesson.startsWith("pack:")
+          ? `lesson=${this.view.lesson}: no such lesson in ${this.packUrl ? `the lesson pack ${this.packUrl}` : "this page (no ?lessons= pack is open)"}; showing the default lesson`
+          : `lesson=${this.view.lesson}: there is no lessons/${this.view.lesson}/scene.json; showing the default lesson`,
     );
     this.setView({ lesson: null });
     return this.catalog.lessons.find((l) => l.id === this.catalog.defaultId) ?? null;

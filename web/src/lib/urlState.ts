@@ -43,7 +43,8 @@ export function emptyState(): UrlState {
 }
 
 const OFFSETS: readonly OffsetMethod[] = ["robust", "fixed", "none"];
-const LESSON_ID = /^[A-Za-z0-9][A-Za-z0-9_-]*$/;
+// a lessons/ folder name, or pack:<folder> for a lesson of the ?lessons= pack (teach/pack.ts)
+const LESSON_ID = /^(pack:)?[A-Za-z0-9][A-Za-z0-9_-]*$/;
 
 function num(s: string): number | null {
   if (s.trim() === "") return null;

@@ -43,11 +43,19 @@ export class LessonPanel {
   ) {
     const { catalog } = app;
     e.select.replaceChildren();
+    // a lesson pack's lessons in a group of their own, after the built-in ones
+    let group: HTMLOptGroupElement | null = null;
     for (const l of catalog.lessons) {
       const o = document.createElement("option");
       o.value = l.id;
       o.textContent = l.title;
-      e.select.append(o);
+      if (l.source && group?.dataset.pack !== l.source.pack.url) {
+        group = document.createElement("optgroup");
+        group.label = `Lesson pack: ${l.source.pack.title}`;
+        group.dataset.pack = l.source.pack.url;
+        e.select.append(group);
+      }
+      (l.source && group ? group : e.select).append(o);
     }
     e.select.disabled = catalog.lessons.length === 0;
     const byId = (id: string) => catalog.lessons.find((x) => x.id === id) ?? null;

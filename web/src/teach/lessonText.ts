@@ -1,8 +1,20 @@
 // The browser half of the lesson text: KaTeX typesetting and DOMPurify sanitizing around markdown.ts.
+// Every lesson text is treated as untrusted (a lesson pack comes from any site, and the built-in
+// lessons get the same rules, so a lesson that reads right here reads right in a pack):
+//  1. the author's HTML (Markdown's output, math still as placeholders) is sanitized strictly: no
+//     script, event handler, style, form, frame, media or embedded SVG/MathML; no id, name, class,
+//     style or data-* attribute (they could restyle or spoof the page's own elements and hooks);
+//     links only to http(s), mailto and #fragments, resolved against the lesson's folder, opened in
+//     a new tab without a referrer; images only the pack's own files, fetched and checked when the
+//     pack was loaded (pack.ts) and inlined as data: URLs — any other image is replaced by a note;
+//  2. the formulas are typeset by KaTeX from their TeX (trust: false, so no \href, \url or HTML
+//     extensions) into the placeholders;
+//  3. the whole is sanitized again with KaTeX's needs (its classes, inline styles and MathML).
 import DOMPurify from "dompurify";
 import katex from "katex";
 import "katex/dist/katex.min.css";
-import { type MathPiece, markdownToHtml } from "./markdown";
+import type { LessonSource } from "./lessons";
+import { type MathPiece, markdownParts, restoreMath } from "./markdown";
 
 export function typeset(m: MathPiece): string {
   return katex.renderToString(m.tex, {
@@ -10,16 +22,144 @@ export function typeset(m: MathPiece): string {
     throwOnError: false,
     output: "htmlAndMathml",
     trust: false,
+    // a formula's macros cannot grow without bound (a hostile \def loop): KaTeX's own limit, stated
+    maxExpand: 1000,
+    maxSize: 20,
   });
 }
 
-/** Lesson Markdown → sanitized HTML (scripts, event handlers and javascript: URLs removed). */
-export function renderLessonHtml(md: string): string {
-  const html = markdownToHtml(md, typeset);
-  return DOMPurify.sanitize(html, {
+/** What the author's HTML may not contain (on top of DOMPurify's own rules: no script, no handlers). */
+const AUTHOR_FORBID_TAGS = [
+  "style",
+  "form",
+  "input",
+  "button",
+  "textarea",
+  "select",
+  "option",
+  "iframe",
+  "frame",
+  "object",
+  "embed",
+  "base",
+  "link",
+  "meta",
+  "svg",
+  "math",
+  "audio",
+  "video",
+  "source",
+  "track",
+  "picture",
+  "dialog",
+  "template",
+];
+const AUTHOR_FORBID_ATTR = ["style", "id", "name", "class", "srcset", "target", "tabindex", "autofocus"];
+
+/** Why an image is not shown, or null when `src` is one of the lesson's own (already inlined). */
+function imageProblem(src: string, source: LessonSource | undefined): string {
+  if (!src) return "it has no source";
+  if (/^\s*data:/i.test(src)) return "data: images are not taken from lesson text";
+  let url: URL | null = null;
+  try {
+    url = new URL(src, source?.base ?? "http://invalid.invalid/");
+  } catch {
+    return "its address does not parse";
+  }
+  if (!source) return "a built-in lesson's images must be added to the build";
+  if (!url.href.startsWith(source.packBase)) return `it is not a file of the lesson pack (${url.origin})`;
+  return "the pack's image could not be loaded (see the pack's report)";
+}
+
+/** An author's link, resolved, or null when it is not one a lesson may have. */
+function safeHref(href: string, source: LessonSource | undefined): string | null {
+  const h = href.trim();
+  if (h.startsWith("#")) return h;
+  let url: URL;
+  try {
+    url = new URL(h, source?.base ?? location.href);
+  } catch {
+    return null;
+  }
+  return url.protocol === "https:" || url.protocol === "http:" || url.protocol === "mailto:"
+    ? url.href
+    : null;
+}
+
+let strictPurifier: ReturnType<typeof DOMPurify> | null = null;
+let current: LessonSource | undefined;
+
+/** A DOMPurify instance of its own for the author's HTML (its hooks must not touch KaTeX's pass). */
+function strict(): ReturnType<typeof DOMPurify> {
+  if (strictPurifier) return strictPurifier;
+  const p = DOMPurify(window);
+  p.addHook("afterSanitizeAttributes", (node) => {
+    const el = node as Element;
+    if (el.tagName === "A") {
+      const href = el.getAttribute("href");
+      if (href === null) return;
+      const safe = safeHref(href, current);
+      if (safe === null) {
+        el.removeAttribute("href");
+        el.setAttribute("title", "link removed: only http(s), mailto and # links are kept");
+        return;
+      }
+      el.setAttribute("href", safe);
+      if (!safe.startsWith("#")) {
+        el.setAttribute("target", "_blank");
+        el.setAttribute("rel", "noopener noreferrer");
+      }
+    } else if (el.tagName === "IMG") {
+      const src = el.getAttribute("src") ?? "";
+      const inlined = current?.images[src];
+      if (inlined) {
+        el.setAttribute("src", inlined);
+        el.setAttribute("loading", "lazy");
+        return;
+      }
+      // replaced by a note naming the image and why (the page loads nothing from it)
+      const note = el.ownerDocument.createElement("span");
+      note.className = "lesson-image-note";
+      note.dataset.testid = "lesson-image-blocked";
+      const alt = el.getAttribute("alt");
+      note.textContent = `[image not shown${alt ? `: ${alt}` : ""} — ${src || "(no source)"}: ${imageProblem(src, current)}]`;
+      el.replaceWith(note);
+    }
+  });
+  strictPurifier = p;
+  return p;
+}
+
+/**
+ * Lesson Markdown → sanitized HTML (scripts, event handlers, javascript: URLs, remote images and
+ * styling removed). `source`: the lesson pack the text comes from (its links resolve against the
+ * lesson's folder; its own images are the only ones shown); none for a built-in lesson.
+ */
+export function renderLessonHtml(md: string, source?: LessonSource): string {
+  // where DOMPurify cannot work (no usable DOM), the text is shown as text, never as HTML
+  if (!DOMPurify.isSupported) {
+    const p = document.createElement("pre");
+    p.textContent = md;
+    return p.outerHTML;
+  }
+  const { html: raw, math } = markdownParts(md);
+  let html: string;
+  current = source;
+  try {
+    html = strict().sanitize(raw, {
+      FORBID_TAGS: AUTHOR_FORBID_TAGS,
+      FORBID_ATTR: AUTHOR_FORBID_ATTR,
+      ALLOW_DATA_ATTR: false,
+      ALLOW_UNKNOWN_PROTOCOLS: false,
+    });
+  } finally {
+    current = undefined;
+  }
+  // KaTeX's output goes in where the author's text had a formula, then the whole is checked again
+  return DOMPurify.sanitize(restoreMath(html, math, typeset), {
     // KaTeX's MathML wraps the formula in <semantics> with its TeX source in <annotation>.
     ADD_TAGS: ["semantics", "annotation"],
-    ADD_ATTR: ["encoding"],
-    FORBID_TAGS: ["style", "form", "input", "button", "textarea", "select"],
+    ADD_ATTR: ["encoding", "target", "rel"],
+    FORBID_TAGS: ["style", "form", "input", "button", "textarea", "select", "iframe", "object", "embed"],
   });
 }

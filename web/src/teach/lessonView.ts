@@ -51,7 +51,7 @@ export interface LessonViewOptions {
   /** Opens a lesson (what choosing it in the lesson menu does). */
   open(id: string): void;
   /** Markdown → sanitized HTML (lessonText.ts; injected so this module stays light). */
-  render(md: string): string;
+  render(md: string, source?: Lesson["source"]): string;
 }
 
 export class LessonView {
@@ -63,11 +63,22 @@ export class LessonView {
     const ol = document.createElement("ol");
     ol.className = "lesson-list";
     ol.dataset.testid = "lesson-list";
+    let pack: string | null = null;
     for (const l of o.catalog.lessons) {
+      // a lesson pack's lessons follow the built-in ones under the pack's title
+      if (l.source && l.source.pack.url !== pack) {
+        pack = l.source.pack.url;
+        const h = document.createElement("li");
+        h.className = "lesson-list-pack";
+        h.dataset.testid = "lesson-list-pack";
+        h.textContent = `Lesson pack: ${l.source.pack.title}`;
+        ol.append(h);
+      }
       const li = document.createElement("li");
       const a = document.createElement("a");
       a.href = `?lesson=${encodeURIComponent(l.id)}`;
       a.dataset.lessonId = l.id;
+      if (l.source) a.dataset.pack = "true";
       a.textContent = l.title;
       a.addEventListener("click", (ev) => {
         if (ev.ctrlKey || ev.metaKey || ev.shiftKey || ev.button !== 0) return;
@@ -110,7 +121,7 @@ export class LessonView {
     else this.o.questionEl.textContent = l ? "This lesson has no question." : "";
     const body = this.o.bodyEl;
     body.classList.add("md");
-    if (l?.markdown) body.innerHTML = this.o.render(l.markdown);
+    if (l?.markdown) body.innerHTML = this.o.render(l.markdown, l.source);
     else body.textContent = l ? "This lesson has no text yet." : "";
   }
 }

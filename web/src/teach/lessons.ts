@@ -20,7 +20,20 @@ export interface LessonScene {
   sceneJson: string;
 }
 
+/** Where a lesson from a lesson pack (pack.ts) comes from; built-in lessons have none. */
+export interface LessonSource {
+  /** The pack's title and the URL of its index.json. */
+  pack: { title: string; url: string };
+  /** The pack's folder URL (ends in /): only files under it are the pack's. */
+  packBase: string;
+  /** The lesson's folder URL (ends in /): the base of the lesson text's relative links and images. */
+  base: string;
+  /** The pack's images the text uses, fetched and checked when the pack loaded: src as written → data: URL. */
+  images: Record<string, string>;
+}
+
 export interface Lesson {
+  /** The folder name; a pack's lessons are "pack:<folder>" (they never clash with the built-in ones). */
   id: string;
   title: string;
   summary: string;
@@ -31,6 +44,8 @@ export interface Lesson {
   markdown: string | null;
   /** Its other scenes, by file name. */
   scenes?: LessonScene[];
+  /** Set for a lesson pack's lesson. */
+  source?: LessonSource;
 }
 
 const scenes = import.meta.glob<string>("../../../lessons/*/scene.json", {
@@ -109,6 +124,24 @@ export interface LessonCatalog {
   defaultId: string | null;
   /** Problems with the lesson files (shown in the page, not thrown). */
   problems: string[];
+  /** The lesson pack opened with ?lessons=URL, its lessons already in `lessons` (pack.ts). */
+  pack?: PackReport;
+}
+
+/** What became of a lesson pack: shown by the pack report (packReport.ts). */
+export interface PackReport {
+  /** The URL as given in ?lessons= and the index.json it named. */
+  spec: string;
+  url: string | null;
+  title: string;
+  /** The whole pack failed (not found, refused, malformed index.json): why; its lessons are none. */
+  error: string | null;
+  /** The pack's lessons that are listed. */
+  listed: string[];
+  /** Lessons not listed, each with why (a broken scene, an expect that does not hold, …). */
+  withheld: { id: string; title: string; reasons: string[] }[];
+  /** What was neutralised or is worth knowing, one line each (a lesson shown anyway). */
+  notes: string[];
 }
 
 export function loadCatalog(): LessonCatalog {

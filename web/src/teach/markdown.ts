@@ -103,9 +103,14 @@ export function restoreMath(html: string, math: MathPiece[], typeset: (m: MathPi
 
 const marked = new Marked({ gfm: true, breaks: false, async: false });
 
+/** Markdown → HTML with the math still as placeholders (to sanitize before the math goes back in). */
+export function markdownParts(md: string): { html: string; math: MathPiece[] } {
+  const { text, math } = protectMath(md);
+  return { html: marked.parse(text, { async: false }) as string, math };
+}
+
 /** Markdown → HTML with math placeholders typeset; the result must still be sanitized. */
 export function markdownToHtml(md: string, typeset: (m: MathPiece) => string): string {
-  const { text, math } = protectMath(md);
-  const html = marked.parse(text, { async: false }) as string;
+  const { html, math } = markdownParts(md);
   return restoreMath(html, math, typeset);
 }

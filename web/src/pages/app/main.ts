@@ -17,9 +17,12 @@ import { EpsilonLab } from "../../labs/epsilonLab";
 import { SpeedPanel } from "../../labs/speedPanel";
 import { $ } from "../../lib/dom";
 import { parseState } from "../../lib/urlState";
+import { RenderPool } from "../../render/pool";
 import { LessonPanel, sceneTitle } from "../../teach/lessonPanel";
 import { type Lesson, loadCatalog } from "../../teach/lessons";
 import { renderLessonHtml } from "../../teach/lessonText";
+import { openPack } from "../../teach/packCheck";
+import { packLoading, showPackReport } from "../../teach/packReport";
 import { Presenter } from "../../teach/presenter";
 import { Stepper } from "../../teach/stepper";
 import { followTree } from "../../teach/stepperBinding";
@@ -32,6 +35,21 @@ const app = new App({
   urlProblems: parsed.problems,
 });
 const { store } = app;
+// ?lessons=URL: a lesson pack is fetched and its lessons checked by the core (a tracer worker of its
+// own) before the lesson menu and list are built, so its lessons are listed beside the built-in ones.
+const packReportEl = document.createElement("div");
+packReportEl.className = "pack-report-slot";
+if (app.packUrl) {
+  $<HTMLElement>("lesson-nav").before(packReportEl);
+  $<HTMLDetailsElement>("lesson-list-box").open = true;
+  packLoading(packReportEl, app.packUrl);
+  const report = await openPack(app.catalog, app.packUrl, {
+    fetch: (url, init) => fetch(url, init),
+    pageHref: location.href,
+    tracer: () => new RenderPool({ size: 1, make: () => app.makeWorker() }),
+  });
+  showPackReport(packReportEl, report);
+}
 store.watch(
   (s) => s.view,
   () => app.writeUrl(),
@@ -237,6 +255,7 @@ Object.assign(window, {
       })),
     }),
     renderMarkdown: renderLessonHtml,
+    pack: () => app.catalog.pack ?? null,
     workers: app.workerCount,
   },
 });
