@@ -1,12 +1,18 @@
-// Shared fixture: every test fails on a console error or an uncaught page error.
+// Shared fixture: every test fails on a console error or an uncaught page error, except the console
+// errors a test declares expected with `test.use({ expectedConsoleErrors: /…/ })` (the browser's
+// own lines about a failed request that the test makes on purpose, e.g. a lesson pack that 404s).
 import { test as base, expect, type Page } from "@playwright/test";
 
-export const test = base.extend<{ consoleErrors: string[] }>({
+export const test = base.extend<{ consoleErrors: string[]; expectedConsoleErrors: RegExp | null }>({
+  expectedConsoleErrors: [null, { option: true }],
   consoleErrors: [
-    async ({ page }, use) => {
+    async ({ page, expectedConsoleErrors }, use) => {
       const errors: string[] = [];
       page.on("console", (msg) => {
-        if (msg.type() === "error") errors.push(`console.error: ${msg.text()}`);
+        if (msg.type() !== "error") return;
+        const text = msg.text();
+        if (expectedConsoleErrors?.test(text)) return;
+        errors.push(`console.error: ${text}`);
       });
       page.on("pageerror", (err) => errors.push(`pageerror: ${err.message}`));
       await use(errors);

@@ -89,45 +89,59 @@ function safeHref(href: string, source: LessonSource | undefined): string | null
 let strictPurifier: ReturnType<typeof DOMPurify> | null = null;
 let current: LessonSource | undefined;
 
-/** A DOMPurify instance of its own for the author's HTML (its hooks must not touch KaTeX's pass). */
+/** A DOMPurify instance of its own for the author's HTML (its hook must not touch KaTeX's pass). */
 function strict(): ReturnType<typeof DOMPurify> {
   if (strictPurifier) return strictPurifier;
   const p = DOMPurify(window);
   p.addHook("afterSanitizeAttributes", (node) => {
     const el = node as Element;
-    if (el.tagName === "A") {
-      const href = el.getAttribute("href");
-      if (href === null) return;
-      const safe = safeHref(href, current);
-      if (safe === null) {
-        el.removeAttribute("href");
-        el.setAttribute("title", "link removed: only http(s), mailto and # links are kept");
-        return;
-      }
-      el.setAttribute("href", safe);
-      if (!safe.startsWith("#")) {
-        el.setAttribute("target", "_blank");
-        el.setAttribute("rel", "noopener noreferrer");
-      }
-    } else if (el.tagName === "IMG") {
-      const src = el.getAttribute("src") ?? "";
-      const inlined = current?.images[src];
-      if (inlined) {
-        el.setAttribute("src", inlined);
-        el.setAttribute("loading", "lazy");
-        return;
-      }
-      // replaced by a note naming the image and why (the page loads nothing from it)
-      const note = el.ownerDocument.createElement("span");
-      note.className = "lesson-image-note";
-      note.dataset.testid = "lesson-image-blocked";
-      const alt = el.getAttribute("alt");
-      note.textContent = `[image not shown${alt ? `: ${alt}` : ""} — ${src || "(no source)"}: ${imageProblem(src, current)}]`;
-      el.replaceWith(note);
+    if (el.tagName === "IMG") {
+      // the source moves aside, so the node the live page imports requests nothing (placeImages)
+      el.setAttribute("data-lesson-src", el.getAttribute("src") ?? "");
+      el.removeAttribute("src");
+      return;
+    }
+    if (el.tagName !== "A") return;
+    const href = el.getAttribute("href");
+    if (href === null) return;
+    const safe = safeHref(href, current);
+    if (safe === null) {
+      el.removeAttribute("href");
+      el.setAttribute("title", "link removed: only http(s), mailto and # links are kept");
+      return;
+    }
+    el.setAttribute("href", safe);
+    if (!safe.startsWith("#")) {
+      el.setAttribute("target", "_blank");
+      el.setAttribute("rel", "noopener noreferrer");
     }
   });
   strictPurifier = p;
   return p;
+}
+
+/**
+ * The images of the sanitized author's HTML: the pack's own are inlined (data: URLs fetched and
+ * checked by pack.ts), every other is replaced by a note naming it and why — so the page never
+ * requests an image a lesson text names.
+ */
+function placeImages(root: DocumentFragment, source: LessonSource | undefined): void {
+  for (const img of [...root.querySelectorAll("img")]) {
+    const src = img.getAttribute("data-lesson-src") ?? "";
+    img.removeAttribute("data-lesson-src");
+    const inlined = source?.images[src];
+    if (inlined) {
+      img.setAttribute("src", inlined);
+      img.setAttribute("loading", "lazy");
+      continue;
+    }
+    const note = document.createElement("span");
+    note.className = "lesson-image-note";
+    note.dataset.testid = "lesson-image-blocked";
+    const alt = img.getAttribute("alt");
+    note.textContent = `[image not shown${alt ? `: ${alt}` : ""} — ${src || "(no source)"}: ${imageProblem(src, source)}]`;
+    img.replaceWith(note);
+  }
 }
 
 /**
@@ -143,18 +157,25 @@ export function renderLessonHtml(md: string, source?: LessonSource): string {
     return p.outerHTML;
   }
   const { html: raw, math } = markdownParts(md);
-  let html: string;
+  let frag: DocumentFragment | null;
   current = source;
   try {
-    html = strict().sanitize(raw, {
+    frag = strict().sanitize(raw, {
       FORBID_TAGS: AUTHOR_FORBID_TAGS,
       FORBID_ATTR: AUTHOR_FORBID_ATTR,
       ALLOW_DATA_ATTR: false,
       ALLOW_UNKNOWN_PROTOCOLS: false,
+      RETURN_DOM_FRAGMENT: true,
     });
   } finally {
     current = undefined;
   }
+  const box = document.createElement("div");
+  if (frag) {
+    placeImages(frag, source);
+    box.append(frag);
+  }
+  const html = box.innerHTML;
   // KaTeX's output goes in where the author's text had a formula, then the whole is checked again
   return DOMPurify.sanitize(restoreMath(html, math, typeset), {
     // KaTeX's MathML wraps the formula in <semantics> with its TeX source in <annotation>.

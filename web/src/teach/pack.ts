@@ -48,7 +48,7 @@ export function packParam(search: string): string | null {
   return v?.trim() ? v.trim() : null;
 }
 
-const LOOPBACK = /^(localhost|127(\.\d{1,3}){3}|\[::1\])$/;
+const LOOPBACK = /^(localhost|127\.0\.0\.1)$/;
 
 /**
  * The pack's index.json URL and folder, from ?lessons= (relative to the page): a URL ending in
