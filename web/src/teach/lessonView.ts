@@ -66,6 +66,7 @@ export class LessonView {
     let pack: string | null = null;
     for (const l of o.catalog.lessons) {
       // a lesson pack's lessons follow the built-in ones under the pack's title
+      let first = false;
       if (l.source && l.source.pack.url !== pack) {
         pack = l.source.pack.url;
         const h = document.createElement("li");
@@ -73,6 +74,7 @@ export class LessonView {
         h.dataset.testid = "lesson-list-pack";
         h.textContent = `Lesson pack: ${l.source.pack.title}`;
         ol.append(h);
+        first = true;
       }
       const li = document.createElement("li");
       const a = document.createElement("a");
@@ -85,6 +87,8 @@ export class LessonView {
         ev.preventDefault();
         o.open(l.id);
       });
+      // the pack's lessons are numbered from 1 under its heading
+      if (first) li.value = 1;
       li.append(a);
       ol.append(li);
     }
