@@ -160,6 +160,16 @@ test("the pack URL may name its index.json; a link to one of its lessons opens t
   await page.getByTestId("question-check").click();
   await expect(page.getByTestId("question-feedback")).toHaveAttribute("data-correct", "true");
   await waitRendered(page);
+  // the embed code keeps the pack, and the embed page opens the pack's lesson
+  await page.getByTestId("copy-embed").click();
+  const code = await page.getByTestId("embed-code").inputValue();
+  const src = /src="([^"]+)"/.exec(code)?.[1]?.replace(/&amp;/g, "&") ?? "";
+  expect(new URL(src).searchParams.get("lessons")).toBe(`${origin}/example/index.json`);
+  expect(new URL(src).searchParams.get("lesson")).toBe("pack:two-lights");
+  await page.goto(src);
+  await waitRendered(page);
+  await expect(page).toHaveTitle("Two lights, two shadows — Ray Tree Lab");
+  await expect(page.locator("#embed-error")).toBeHidden();
 });
 
 test.describe("the hostile twin", () => {

@@ -17,7 +17,7 @@ import { simdPreference, workerName } from "../render/simd";
 import type { TeachHost, TeachState } from "../teach/host";
 import type { Lesson, LessonCatalog } from "../teach/lessons";
 import { withLessonSettings } from "../teach/lessonView";
-import { packParam } from "../teach/pack";
+import { packParam, withPackParam } from "../teach/pack";
 
 /** What the problems panel lists; every list is shown under its own heading. */
 export interface Problems {
@@ -173,12 +173,7 @@ export class App implements InspectHost, TeachHost {
 
   /** Rewrites the URL from the view and the labs' state (keeping ?simd= and the fragment). */
   writeUrl(): void {
-    let q = withParams(serializeState(this.view), [
-      ...labParams(this.labState),
-      ...(this.packUrl ? ([["lessons", this.packUrl]] as [string, string][]) : []),
-    ]);
-    // a pack's URL and lesson ids read as they are (":" and "/" need no escaping in a query)
-    q = q.replace(/%3A/gi, ":").replace(/%2F/gi, "/");
+    let q = withPackParam(withParams(serializeState(this.view), labParams(this.labState)), this.packUrl);
     // ?simd=0|1 (which wasm build the workers run) is not view state, but a link keeps it.
     if (this.simdPref !== "auto") q += `${q ? "&" : "?"}simd=${this.simdPref === "simd" ? 1 : 0}`;
     history.replaceState(null, "", `${location.pathname}${q}${location.hash}`);

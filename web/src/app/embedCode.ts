@@ -1,13 +1,17 @@
 // The "copy embed code" snippet: an <iframe> of embed.html showing this view (lesson, pixel, step and
 // tracer settings), sized to the image.
 import { serializeState, type UrlState } from "../lib/urlState";
+import { packParam, withPackParam } from "../teach/pack";
 
 const escapeAttr = (s: string) =>
   s.replace(/&/g, "&amp;").replace(/"/g, "&quot;").replace(/</g, "&lt;").replace(/>/g, "&gt;");
 
-/** The embed page's URL for a state, next to the page at `pageHref`. */
+/** The embed page's URL for a state, next to the page at `pageHref` (its lesson pack kept). */
 export function embedUrl(pageHref: string, state: UrlState): string {
-  const q = serializeState({ ...state, orbit: null, workers: null, presenter: false });
+  const q = withPackParam(
+    serializeState({ ...state, orbit: null, workers: null, presenter: false }),
+    packParam(new URL(pageHref).search),
+  );
   return new URL(`embed.html${q}`, pageHref).href;
 }
 

@@ -3,7 +3,16 @@
 import { existsSync, readFileSync } from "node:fs";
 import { join, resolve } from "node:path";
 import { describe, expect, it } from "vitest";
-import { type FetchLike, imageSources, imageType, loadPack, PACK_LIMITS, packParam, packUrls } from "./pack";
+import {
+  type FetchLike,
+  imageSources,
+  imageType,
+  loadPack,
+  PACK_LIMITS,
+  packParam,
+  packUrls,
+  withPackParam,
+} from "./pack";
 import { checkPackTrees, type PackTracer } from "./packCheck";
 
 const HOST = "https://packs.example/";
@@ -55,6 +64,16 @@ describe("packParam / packUrls", () => {
     expect(packUrls("javascript:alert(1)", PAGE)).toHaveProperty("error");
     expect(packUrls("data:application/json,{}", PAGE)).toHaveProperty("error");
     expect(packUrls("https://u:p@a.example/p/", PAGE)).toHaveProperty("error");
+  });
+});
+
+describe("withPackParam", () => {
+  it("keeps the pack in a link, readable, and round-trips through packParam", () => {
+    const q = withPackParam("?lesson=pack:two-lights&pixel=80,160", "https://a.example/p/?v=2&x=1");
+    expect(q).toBe("?lesson=pack:two-lights&pixel=80,160&lessons=https://a.example/p/%3Fv%3D2%26x%3D1");
+    expect(packParam(q)).toBe("https://a.example/p/?v=2&x=1");
+    expect(new URLSearchParams(q).get("lesson")).toBe("pack:two-lights");
+    expect(withPackParam("", null)).toBe("");
   });
 });
 

@@ -48,6 +48,17 @@ export function packParam(search: string): string | null {
   return v?.trim() ? v.trim() : null;
 }
 
+/**
+ * A link's query with the pack kept: `lessons=URL` added to `query` ("?…" or ""), written readably
+ * (":" and "/" need no escaping in a query, and lesson=pack:<folder> reads as it is).
+ */
+export function withPackParam(query: string, packUrl: string | null): string {
+  if (!packUrl) return query;
+  const q = new URLSearchParams(query.startsWith("?") ? query.slice(1) : query);
+  q.set("lessons", packUrl);
+  return `?${q.toString().replace(/%2C/g, ",").replace(/%3A/gi, ":").replace(/%2F/gi, "/")}`;
+}
+
 const LOOPBACK = /^(localhost|127\.0\.0\.1)$/;
 
 /**

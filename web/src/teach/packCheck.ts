@@ -49,12 +49,17 @@ export async function lessonTreeProblems(l: Lesson, tracer: PackTracer, sceneId:
 }
 
 /** Checks each loaded lesson's tree; the ones that fail move from the lessons to the report's withheld. */
-export async function checkPackTrees(pack: LoadedPack, tracer: PackTracer): Promise<LoadedPack> {
+export async function checkPackTrees(
+  pack: LoadedPack,
+  tracer: PackTracer,
+  progress?: (done: number, total: number) => void,
+): Promise<LoadedPack> {
   const ok: Lesson[] = [];
   const withheld = [...pack.report.withheld];
   let id = 0;
   try {
     for (const l of pack.lessons) {
+      progress?.(id, pack.lessons.length);
       const reasons = await lessonTreeProblems(l, tracer, ++id);
       if (reasons.length) withheld.push({ id: l.id, title: l.title, reasons });
       else ok.push(l);
@@ -78,10 +83,14 @@ export async function checkPackTrees(pack: LoadedPack, tracer: PackTracer): Prom
 export async function openPack(
   catalog: LessonCatalog,
   spec: string,
-  o: PackOptions & { tracer: () => PackTracer },
+  o: PackOptions & {
+    tracer: () => PackTracer;
+    /** Told before each lesson's tree is checked (the page shows "checking 3 of 12"). */
+    progress?: (done: number, total: number) => void;
+  },
 ): Promise<PackReport> {
   const loaded = await loadPack(spec, o);
-  const checked = loaded.lessons.length ? await checkPackTrees(loaded, o.tracer()) : loaded;
+  const checked = loaded.lessons.length ? await checkPackTrees(loaded, o.tracer(), o.progress) : loaded;
   catalog.lessons.push(...checked.lessons);
   catalog.pack = checked.report;
   // a pack's link opens the pack: its default lesson, or its first

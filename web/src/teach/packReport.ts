@@ -8,16 +8,23 @@ import { el } from "../lib/dom";
 import type { PackReport } from "./lessons";
 
 /** "Loading…" while the pack is fetched and checked (before the catalog is complete). */
-export function packLoading(host: HTMLElement, spec: string): HTMLElement {
+export function packLoading(host: HTMLElement, spec: string): (done: number, total: number) => void {
   const root = el("section", {
     class: "pack-report",
     "data-testid": "pack-report",
     "data-state": "loading",
     "aria-live": "polite",
   });
-  root.append(el("p", { "data-testid": "pack-status" }, `Loading the lesson pack ${spec} …`));
+  const status = el("p", { "data-testid": "pack-status" }, `Loading the lesson pack ${spec} …`);
+  const bar = el("progress", { "aria-label": "Checking the pack's lessons" });
+  root.append(status, bar);
   host.replaceChildren(root);
-  return root;
+  // the trees are checked one lesson after another: say which
+  return (done, total) => {
+    status.textContent = `Checking the lesson pack's lessons with the tracer: ${done + 1} of ${total} …`;
+    bar.max = total;
+    bar.value = done;
+  };
 }
 
 /** Draws the report into `host` (replacing what was there). */

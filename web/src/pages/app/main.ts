@@ -42,8 +42,9 @@ packReportEl.className = "pack-report-slot";
 if (app.packUrl) {
   $<HTMLElement>("lesson-nav").before(packReportEl);
   $<HTMLDetailsElement>("lesson-list-box").open = true;
-  packLoading(packReportEl, app.packUrl);
+  const progress = packLoading(packReportEl, app.packUrl);
   const report = await openPack(app.catalog, app.packUrl, {
+    progress,
     fetch: (url, init) => fetch(url, init),
     pageHref: location.href,
     tracer: () => new RenderPool({ size: 1, make: () => app.makeWorker() }),

@@ -17,6 +17,8 @@ import { simdPreference, workerName } from "../../render/simd";
 import { makeTiles } from "../../render/tiles";
 import { loadCatalog } from "../../teach/lessons";
 import { withLessonSettings } from "../../teach/lessonView";
+import { packParam, withPackParam } from "../../teach/pack";
+import { openPack } from "../../teach/packCheck";
 import { Stepper } from "../../teach/stepper";
 
 const imageCanvas = $<HTMLCanvasElement>("image");
@@ -27,6 +29,22 @@ const openFull = $<HTMLAnchorElement>("open-full");
 const ctx = imageCanvas.getContext("2d") as CanvasRenderingContext2D;
 
 const catalog = loadCatalog();
+// ?lessons=URL: a lesson pack's lessons, fetched and checked by the core before the lesson is chosen
+const packUrl = packParam(location.search);
+if (packUrl)
+  await openPack(catalog, packUrl, {
+    fetch: (url, init) => fetch(url, init),
+    pageHref: location.href,
+    tracer: () =>
+      new RenderPool({
+        size: 1,
+        make: () =>
+          new Worker(new URL("../../render/worker.ts", import.meta.url), {
+            type: "module",
+            name: "raytree-pack-check",
+          }) as unknown as WorkerLike,
+      }),
+  });
 const parsed = parseState(location.search);
 const lesson =
   catalog.lessons.find((l) => l.id === parsed.state.lesson) ??
@@ -53,7 +71,7 @@ const tracer = new RenderPool({ size: 1, make: makeWorker });
 const optionsJson = (): string => JSON.stringify(tracerOptions(state));
 
 function writeUrl(): void {
-  const q = serializeState({ ...state, orbit: null });
+  const q = withPackParam(serializeState({ ...state, orbit: null }), packUrl);
   history.replaceState(null, "", `${location.pathname}${q}`);
   openFull.href = `index.html${q}`;
 }
@@ -181,7 +199,9 @@ async function start(): Promise<void> {
     return;
   }
   if (parsed.state.lesson !== null && parsed.state.lesson !== lesson.id)
-    showError([`lesson=${parsed.state.lesson}: no such lesson; showing ${lesson.id}`]);
+    showError([
+      `lesson=${parsed.state.lesson}: no such lesson${catalog.pack?.error ? ` (the lesson pack: ${catalog.pack.error})` : ""}; showing ${lesson.id}`,
+    ]);
   document.title = `${lesson.title} — Ray Tree Lab`;
   try {
     const [text] = await Promise.all([pool.load(1, lesson.sceneJson), tracer.load(1, lesson.sceneJson)]);
