@@ -378,6 +378,11 @@ export function valueFromTree(
   if (!found) return { error: `no node ${JSON.stringify(f.node)} in the tree` };
   let v: unknown = found.node;
   for (const part of f.field.split(".")) {
+    // a vector's channel by its index: "weight.0"
+    if (Array.isArray(v) && /^\d+$/.test(part) && Number(part) < v.length) {
+      v = v[Number(part)];
+      continue;
+    }
     if (!isObject(v) || !(part in v))
       return {
         error: `node ${found.id} (${found.node.kind}, depth ${found.node.depth}) has no field ${f.field}`,
