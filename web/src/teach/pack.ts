@@ -123,7 +123,8 @@ class Budget {
   }
 }
 
-const kib = (n: number) => (n >= 1024 * 1024 ? `${n / (1024 * 1024)} MiB` : `${n / 1024} KiB`);
+const kib = (n: number) =>
+  n >= 1024 * 1024 ? `${Number((n / (1024 * 1024)).toFixed(1))} MiB` : `${Number((n / 1024).toFixed(1))} KiB`;
 
 /**
  * Fetches one file of the pack as bytes, at most `max` of them (counted as they arrive: a server's
