@@ -295,9 +295,12 @@ export class App implements InspectHost, TeachHost {
       );
       this.setView({ pixel: null });
     }
+    // The selected pixel's trace is posted before the panels see the scene: the inspection view
+    // starts its first frame on the same click worker when they do, and a worker answers in the
+    // order it was asked (a running tile cannot be interrupted), so the tree comes first.
+    if (this.view.pixel) this.retrace({ id, info });
     this.store.update({ scene: { id, info }, sceneState: "ready" });
-    if (this.view.pixel) this.retrace();
-    else this.setTree(null, "Select a pixel to see its ray tree.");
+    if (!this.view.pixel) this.setTree(null, "Select a pixel to see its ray tree.");
   }
 
   /** Selects a pixel (clamped to the image) and traces its tree. */
@@ -311,8 +314,7 @@ export class App implements InspectHost, TeachHost {
   }
 
   /** Traces the selected pixel with the current options (the click worker; stale answers dropped). */
-  retrace(): void {
-    const scene = this.state.scene;
+  retrace(scene = this.state.scene): void {
     const pixel = this.view.pixel;
     if (!scene || !pixel) return;
     const [x, y] = pixel;
