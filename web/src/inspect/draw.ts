@@ -4,6 +4,7 @@
 import type { CameraInfo, RayKind, RayNode, RenderSettings, SceneInfo, Vec3 } from "../core/types";
 import { length, madd, normalize, sub } from "../lib/vec";
 import { clipNear, imagePlaneCorners, type Point2, project, projectSegment } from "./camera";
+import { type Box, type LabelRequest, placeLabels } from "./labelLayout";
 import { type FlatNode, num, prunedLabel } from "./treeText";
 
 export const KIND_COLOURS: Record<RayKind, string> = {
@@ -36,6 +37,21 @@ export interface DrawOptions {
   lineScale: number;
   /** Nodes not yet computed at the stepper's step, drawn faint (issue 5); absent = none. */
   pending?: ReadonlySet<string> | null;
+  /** The selected node (focus mode's): no label covers its hit point; absent = the primary ray. */
+  selected?: string | null;
+  /** Boxes (canvas CSS pixels) labels must not cover, e.g. the schematic's labels. */
+  avoid?: readonly Box[];
+}
+
+/** What a drawing leaves for hit-testing and for the page's tests. */
+export interface DrawResult {
+  segments: DrawnSegment[];
+  /** The drawn labels' boxes, canvas CSS pixels. */
+  labels: Box[];
+  /** The selected ray's hit point (its marker's box), canvas CSS pixels; null when it hits nothing. */
+  hitBox: Box | null;
+  /** Labels that fit nowhere (shown when their ray is hovered or focused). */
+  dropped: number;
 }
 
 interface Ctx {
@@ -43,7 +59,8 @@ interface Ctx {
   cam: CameraInfo;
   o: DrawOptions;
   drawn: DrawnSegment[];
-  labelBoxes: { x: number; y: number; w: number; h: number }[];
+  /** Labels asked for while drawing; placed and drawn last, over every ray (labelLayout.ts). */
+  labels: (LabelRequest & { colour: string })[];
 }
 
 function toCanvas(c: Ctx, p: Point2): Point2 {
@@ -112,38 +129,62 @@ function arrowHead(c: Ctx, a: Point2, b: Point2, colour: string, size: number): 
   g.restore();
 }
 
-function label(c: Ctx, text: string, at: Point2, colour: string, align: "left" | "right" = "left"): void {
+/** The label font size, CSS pixels: larger in presenter mode. */
+const labelSize = (c: Ctx) => Math.round(12 * Math.max(1, c.o.lineScale * 0.9));
+
+/**
+ * Asks for a label naming point `at`; `priority` orders the placement (lower first: the
+ * highlighted ray's labels, then shallower rays). It is drawn by `drawLabels` if it fits.
+ */
+function label(
+  c: Ctx,
+  text: string,
+  at: Point2,
+  colour: string,
+  align: "left" | "right" = "left",
+  priority = 0,
+): void {
   if (!c.o.labels) return;
+  const size = labelSize(c);
+  c.g.save();
+  c.g.font = `600 ${size}px system-ui, sans-serif`;
+  const w = Math.ceil(c.g.measureText(text).width + 8);
+  c.g.restore();
+  c.labels.push({ text, at, side: align, priority, w, h: size + 6, colour });
+}
+
+/** Places the asked-for labels without overlaps (labelLayout.ts) and draws them; returns the boxes. */
+function drawLabels(c: Ctx, obstacles: readonly Box[]): { boxes: Box[]; dropped: number } {
   const g = c.g;
-  g.save();
-  const size = Math.round(12 * Math.max(1, c.o.lineScale * 0.9));
-  g.font = `600 ${size}px system-ui, sans-serif`;
-  const w = g.measureText(text).width + 8;
-  const h = size + 6;
-  let x = align === "left" ? at.x + 6 : at.x - 6 - w;
-  let y = at.y - h / 2;
-  const W = g.canvas.width / (window.devicePixelRatio || 1);
-  const H = g.canvas.height / (window.devicePixelRatio || 1);
-  x = Math.max(2, Math.min(W - w - 2, x));
-  y = Math.max(2, Math.min(H - h - 2, y));
-  // Move down until it does not overlap an earlier label.
-  for (let tries = 0; tries < 12; tries++) {
-    const hit = c.labelBoxes.find((b) => x < b.x + b.w && x + w > b.x && y < b.y + b.h && y + h > b.y);
-    if (!hit) break;
-    y = hit.y + hit.h + 2;
+  const dpr = window.devicePixelRatio || 1;
+  const bounds = { w: g.canvas.width / dpr, h: g.canvas.height / dpr };
+  const { placed, dropped } = placeLabels(c.labels, bounds, [...obstacles, ...(c.o.avoid ?? [])]);
+  const size = labelSize(c);
+  for (const p of placed) {
+    const { box } = p;
+    const colour = (p.request as LabelRequest & { colour: string }).colour;
+    g.save();
+    if (p.leader) {
+      // a thin line from the named point to its label's nearest edge
+      const tx = Math.max(box.x, Math.min(box.x + box.w, p.request.at.x));
+      const ty = Math.max(box.y, Math.min(box.y + box.h, p.request.at.y));
+      line(c, p.request.at, { x: tx, y: ty }, "rgba(10,12,20,0.8)", 3);
+      line(c, p.request.at, { x: tx, y: ty }, colour, 1.2);
+    }
+    g.font = `600 ${size}px system-ui, sans-serif`;
+    g.fillStyle = "rgba(12, 14, 22, 0.86)";
+    g.strokeStyle = colour;
+    g.lineWidth = 1;
+    g.beginPath();
+    g.roundRect(box.x, box.y, box.w, box.h, 4);
+    g.fill();
+    g.stroke();
+    g.fillStyle = "#f4f6fb";
+    g.textBaseline = "middle";
+    g.fillText(p.request.text, box.x + 4, box.y + box.h / 2 + 0.5);
+    g.restore();
   }
-  c.labelBoxes.push({ x, y, w, h });
-  g.fillStyle = "rgba(12, 14, 22, 0.82)";
-  g.strokeStyle = colour;
-  g.lineWidth = 1;
-  g.beginPath();
-  g.roundRect(x, y, w, h, 4);
-  g.fill();
-  g.stroke();
-  g.fillStyle = "#f4f6fb";
-  g.textBaseline = "middle";
-  g.fillText(text, x + 4, y + h / 2 + 0.5);
-  g.restore();
+  return { boxes: placed.map((p) => p.box), dropped };
 }
 
 function dot(c: Ctx, p: Point2, r: number, fill: string | null, stroke: string, width = 1.5): void {
@@ -188,7 +229,14 @@ function rayEnd(node: RayNode, far: number): { end: Vec3; why: "hit" | "blocked"
 }
 
 /** The magnified epsilon offset: surface point P, offset origin O, and |O − P|. */
-function drawOffset(c: Ctx, node: RayNode, colour: string, seen: Set<string>, showLabel: boolean): void {
+function drawOffset(
+  c: Ctx,
+  node: RayNode,
+  colour: string,
+  seen: Set<string>,
+  showLabel: boolean,
+  priority: number,
+): void {
   if (!node.surface_point || !node.offset) return;
   const p = pt(c, node.surface_point);
   if (!p) return;
@@ -205,24 +253,27 @@ function drawOffset(c: Ctx, node: RayNode, colour: string, seen: Set<string>, sh
         line(c, p, q, "#ffffff", 1.5 * c.o.lineScale, [2, 2]);
         dot(c, q, 2.5 * c.o.lineScale, "#ffffff", colour, 1.2);
         if (showLabel)
-          label(c, `ε ${num(node.offset_length ?? len, 2)}`, q, colour, d.x < 0 ? "right" : "left");
+          label(c, `ε ${num(node.offset_length ?? len, 2)}`, q, colour, d.x < 0 ? "right" : "left", priority);
       }
     }
   } else if (first && showLabel) {
-    label(c, "ε 0 (no offset)", p, colour);
+    label(c, "ε 0 (no offset)", p, colour, "left", priority);
   }
   if (first) dot(c, p, 2.2 * c.o.lineScale, "#10131c", "#ffffff", 1.2);
 }
 
-/** Draws the tree; returns the drawn segments for hover hit-testing. */
+/**
+ * Draws the tree (the nodes given: the overlay's filter has chosen them), then its labels placed
+ * without overlaps; returns the drawn segments for hover hit-testing and the labels' boxes.
+ */
 export function drawTree(
   g: CanvasRenderingContext2D,
   cam: CameraInfo,
-  flat: FlatNode[],
+  flat: readonly FlatNode[],
   o: DrawOptions,
   opts: { primaryAsPoint: boolean },
-): DrawnSegment[] {
-  const c: Ctx = { g, cam, o, drawn: [], labelBoxes: [] };
+): DrawResult {
+  const c: Ctx = { g, cam, o, drawn: [], labels: [] };
   const hl = o.highlight;
   const order = [...flat].sort((a, b) => Number(a.id === hl) - Number(b.id === hl));
   const ls = o.lineScale;
@@ -266,7 +317,7 @@ export function drawTree(
         const text = prunedLabel(n, o.settings);
         // Shadow rays toward a light behind the surface are common; label them only on demand.
         if (n.pruned !== "light_behind_surface" || isHl)
-          addMarker(() => label(c, text, end, colour, d && d.x < 0 ? "right" : "left"));
+          label(c, text, end, colour, d && d.x < 0 ? "right" : "left", isHl ? 0 : 10 + n.depth);
       }
     } else {
       const e = rayEnd(n, o.farDistance);
@@ -305,10 +356,27 @@ export function drawTree(
     // Offset lengths are labelled for the highlighted ray (or the first hit's rays when none is),
     // so a deep tree stays readable; the glyph is drawn for every secondary ray.
     const showEps = hl !== null ? isHl : n.depth <= 1 && f.parentId === "0";
-    if (n.kind !== "primary" && !pend) drawOffset(c, n, colour, offsetsSeen, showEps);
+    if (n.kind !== "primary" && !pend)
+      drawOffset(c, n, colour, offsetsSeen, showEps, isHl ? 0 : 20 + n.depth);
   }
   for (const m of markers) m();
-  return c.drawn;
+  const hitBox = selectedHitBox(c, flat, opts.primaryAsPoint);
+  const { boxes, dropped } = drawLabels(c, hitBox ? [hitBox] : []);
+  return { segments: c.drawn, labels: boxes, hitBox, dropped };
+}
+
+/** The box of the selected node's hit-point marker (the primary ray's ring when seen from its eye). */
+function selectedHitBox(c: Ctx, flat: readonly FlatNode[], primaryAsPoint: boolean): Box | null {
+  const id = c.o.selected ?? flat[0]?.id ?? null;
+  const f = flat.find((x) => x.id === id) ?? flat[0];
+  const hit = f?.node.hit;
+  if (!f || !hit) return null;
+  const p = pt(c, hit.point);
+  if (!p) return null;
+  const ls = c.o.lineScale;
+  // the ring's radius plus its stroke (drawTree), or the hit marker's radius plus its stroke
+  const r = f.node.kind === "primary" && primaryAsPoint ? 9 * ls + 4 * ls : 4.5 * ls + 2;
+  return { x: p.x - r, y: p.y - r, w: 2 * r, h: 2 * r };
 }
 
 /** The inspection view's schematic: the main camera's eye, image plane and frustum, and the lights. */
@@ -318,8 +386,8 @@ export function drawSceneSchematic(
   scene: SceneInfo,
   o: DrawOptions,
   selected: [number, number] | null,
-): void {
-  const c: Ctx = { g, cam, o, drawn: [], labelBoxes: [] };
+): Box[] {
+  const c: Ctx = { g, cam, o, drawn: [], labels: [] };
   const main = scene.camera;
   const dist = 0.22 * Math.max(1e-3, length(sub(main.target, main.eye)));
   const corners = imagePlaneCorners(main, dist);
@@ -371,6 +439,7 @@ export function drawSceneSchematic(
     dot(c, p, 5, "#ffe27a", "#10131c", 1.5);
     label(c, `light ${i}`, p, "#ffe27a");
   });
+  return drawLabels(c, []).boxes;
 }
 
 /** The nearest drawn segment to p within `tolerance` canvas pixels. */

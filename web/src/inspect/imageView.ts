@@ -16,8 +16,12 @@ import { paintMessage, renderFrame } from "../render/frame";
 import { balancedTiles, coarsePass } from "../render/schedule";
 import { type DrawnSegment, drawTree, pick } from "./draw";
 import { type InspectHost, optionsOf } from "./host";
-import { drawOptions, type RayFocus, sizeOverlay } from "./overlay";
+import { ImageFit } from "./imageFit";
+import { drawOptions, publishDrawing, type RayFocus, sizeOverlay } from "./overlay";
 import { num } from "./treeText";
+
+/** A touch that moves farther than this (CSS px) before lifting is a swipe, not a tap. */
+const TAP_SLOP_PX = 12;
 
 /** A full frame quicker than this (ms) needs no coarse frame first. */
 const COARSE_BELOW_MS = 50;
@@ -50,6 +54,8 @@ export class ImageView {
   private readonly kinds: HTMLElement;
   private readonly timing: HTMLElement;
   private readonly timingText: HTMLElement;
+  /** The image's size on the page (when the stack sits in an `.image-frame`). */
+  private readonly fit: ImageFit | null;
   /** Called when a full-resolution frame is complete (the inspection view waits for it). */
   onFrameDone: () => void = () => {};
   /** "Time again": render the same frame once more (the page renders again with unchanged settings). */
@@ -63,6 +69,8 @@ export class ImageView {
     private readonly focus: RayFocus,
   ) {
     this.ctx = e.canvas.getContext("2d", { willReadFrequently: false }) as CanvasRenderingContext2D;
+    const frame = e.stack.parentElement;
+    this.fit = frame?.classList.contains("image-frame") ? new ImageFit(frame, e.stack, e.canvas) : null;
     // Which wasm build renders the image, shown next to the render stats.
     this.build = document.createElement("span");
     this.build.id = "wasm-build";
@@ -101,6 +109,7 @@ export class ImageView {
         if (!scene) return;
         e.canvas.width = scene.info.camera.width;
         e.canvas.height = scene.info.camera.height;
+        this.fit?.update();
         this.timings.clear();
         this.drawOverlay();
         this.render();
@@ -116,7 +125,7 @@ export class ImageView {
       (tree) => e.stack.classList.toggle("has-tree", !!tree),
     );
 
-    e.stack.addEventListener("pointerdown", (ev) => {
+    const pickAt = (ev: PointerEvent) => {
       const info = app.info;
       if (!info) return;
       const r = e.canvas.getBoundingClientRect();
@@ -124,6 +133,25 @@ export class ImageView {
       const y = ((ev.clientY - r.top) / r.height) * info.camera.height;
       e.stack.focus({ preventScroll: true });
       app.selectPixel(x, y);
+    };
+    // A mouse or pen picks at once; a finger picks on lifting after a tap, so that a swipe over the
+    // image still scrolls the page (the stack allows vertical panning; a pan cancels the pointer).
+    let touchStart: { id: number; x: number; y: number } | null = null;
+    e.stack.addEventListener("pointerdown", (ev) => {
+      if (ev.pointerType === "touch") {
+        touchStart = ev.isPrimary ? { id: ev.pointerId, x: ev.clientX, y: ev.clientY } : null;
+        return;
+      }
+      pickAt(ev);
+    });
+    e.stack.addEventListener("pointerup", (ev) => {
+      const t = touchStart;
+      touchStart = null;
+      if (ev.pointerType !== "touch" || !t || t.id !== ev.pointerId) return;
+      if (Math.hypot(ev.clientX - t.x, ev.clientY - t.y) <= TAP_SLOP_PX) pickAt(ev);
+    });
+    e.stack.addEventListener("pointercancel", () => {
+      touchStart = null;
     });
     e.stack.addEventListener("pointermove", (ev) => this.hover(ev));
     e.stack.addEventListener("pointerleave", () => app.setHighlight(null));
@@ -141,6 +169,7 @@ export class ImageView {
     canvas.dataset.renderState = "error";
     canvas.width = 512;
     canvas.height = 256;
+    this.fit?.update();
     paintMessage(this.ctx, "The scene has errors (see above)");
     stats.textContent = "";
   }
@@ -319,11 +348,27 @@ export class ImageView {
     this.drawn = [];
     const info: SceneInfo | null = this.app.info;
     const { tree, flat } = this.app.state;
-    if (!g || !info || !tree) return;
+    const rays = this.focus.rays?.(flat) ?? flat;
+    if (!g || !info || !tree) {
+      publishDrawing(overlay, null, this.focusedMode(), 0);
+      return;
+    }
     const scale = canvas.getBoundingClientRect().width / info.camera.width;
-    this.drawn = drawTree(g, info.camera, flat, drawOptions(this.focus, info, tree, scale, true), {
+    const result = drawTree(g, info.camera, rays, drawOptions(this.focus, info, tree, scale, true), {
       primaryAsPoint: true,
     });
+    this.drawn = result.segments;
+    publishDrawing(overlay, result, this.focusedMode(), rays.length);
+  }
+
+  /** Focus mode in effect (the page's filter says; without one, never). */
+  private focusedMode(): boolean {
+    return this.focus.focused?.() ?? false;
+  }
+
+  /** Sizes the image again (presenter mode changes its room). */
+  refit(): void {
+    this.fit?.update();
   }
 
   /** Shows or hides the rays drawn over the image (the image and its pixel selection stay). */

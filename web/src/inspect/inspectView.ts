@@ -167,7 +167,8 @@ export class InspectView {
     const scale = canvas.getBoundingClientRect().width / cam.width;
     const o = drawOptions(this.focus, info, tree, scale, false);
     drawSceneSchematic(g, cam, info, o, tree ? tree.pixel : null);
-    if (tree) this.drawn = drawTree(g, cam, flat, o, { primaryAsPoint: false });
+    if (tree)
+      this.drawn = drawTree(g, cam, this.focus.rays?.(flat) ?? flat, o, { primaryAsPoint: false }).segments;
   }
 
   /** Shows or hides the scene schematic and the rays drawn over the inspection view. */
@@ -187,12 +188,35 @@ export class InspectView {
 
   private listen(): void {
     const { stack, reset } = this.e;
+    // Fingers on the view: one orbits (as a mouse drag), two pinch to zoom (their distance's ratio).
+    const touches = new Map<number, { x: number; y: number }>();
+    let pinch: { span: number; distance: number } | null = null;
+    const span = () => {
+      const [a, b] = [...touches.values()];
+      return a && b ? Math.hypot(a.x - b.x, a.y - b.y) : 0;
+    };
     stack.addEventListener("pointerdown", (ev) => {
-      this.dragging = { x: ev.clientX, y: ev.clientY, yaw: this.orbit.yaw, pitch: this.orbit.pitch };
       stack.setPointerCapture(ev.pointerId);
+      if (ev.pointerType === "touch") {
+        touches.set(ev.pointerId, { x: ev.clientX, y: ev.clientY });
+        if (touches.size === 2) {
+          this.dragging = null;
+          pinch = { span: Math.max(1, span()), distance: this.orbit.distance };
+          return;
+        }
+        if (touches.size > 2) return;
+      }
+      this.dragging = { x: ev.clientX, y: ev.clientY, yaw: this.orbit.yaw, pitch: this.orbit.pitch };
       stack.classList.add("dragging");
     });
     stack.addEventListener("pointermove", (ev) => {
+      if (touches.has(ev.pointerId)) touches.set(ev.pointerId, { x: ev.clientX, y: ev.clientY });
+      if (pinch && touches.size >= 2) {
+        const ratio = Math.max(1, span()) / pinch.span;
+        this.orbit.distance = Math.max(0.2, Math.min(1e4, pinch.distance / ratio));
+        this.orbitChanged();
+        return;
+      }
       const d = this.dragging;
       if (d) {
         this.orbit.yaw = d.yaw - (ev.clientX - d.x) * 0.4;
@@ -205,7 +229,14 @@ export class InspectView {
       const id = pick(this.drawn, { x: ev.clientX - r.left, y: ev.clientY - r.top });
       if (id !== this.app.state.highlight) this.app.setHighlight(id, true);
     });
-    const endDrag = () => {
+    const endDrag = (ev: PointerEvent) => {
+      touches.delete(ev.pointerId);
+      if (pinch && touches.size < 2) {
+        pinch = null;
+        this.app.setView({ orbit: { ...this.orbit } });
+        this.render(false);
+        return;
+      }
       if (!this.dragging) return;
       this.dragging = null;
       stack.classList.remove("dragging");

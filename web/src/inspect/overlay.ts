@@ -2,12 +2,46 @@
 // the element it covers, and the drawing options that follow the highlight and the stepper.
 
 import type { RayTree, SceneInfo } from "../core/types";
-import { type DrawOptions, farDistanceFor } from "./draw";
+import { type DrawOptions, type DrawResult, farDistanceFor } from "./draw";
+import type { Box } from "./labelLayout";
+import type { FlatNode } from "./treeText";
 
 /** Which rays to emphasise: the one under the pointer, else the stepper's, and what is not computed yet. */
 export interface RayFocus {
   highlight(): string | null;
   pending(): ReadonlySet<string> | null;
+  /** The selected node: focus mode's, and the hit point no label may cover; absent = the primary ray. */
+  selected?(): string | null;
+  /** The rays to draw (focus mode, depth filter: rayFilter.ts); absent = all of them. */
+  rays?(flat: readonly FlatNode[]): readonly FlatNode[];
+  /** Whether focus mode is in effect (published as the overlay's data-focus). */
+  focused?(): boolean;
+}
+
+/** A box in the overlay's CSS pixels → [x, y, width, height] in CSS pixels of the page. */
+function pageBox(b: Box, origin: DOMRect): [number, number, number, number] {
+  const r = (v: number) => Math.round(v * 100) / 100;
+  return [r(b.x + origin.left + window.scrollX), r(b.y + origin.top + window.scrollY), r(b.w), r(b.h)];
+}
+
+/**
+ * Publishes what was drawn on the overlay element, for tests and tools: `data-label-boxes` (the
+ * labels' boxes as a JSON array of [x, y, width, height], page CSS pixels), `data-hit-box` (the
+ * selected ray's hit point, the same units, or empty), `data-focus` (on/off), `data-rays` (rays
+ * drawn), `data-labels-dropped` (labels that fit nowhere).
+ */
+export function publishDrawing(
+  overlay: HTMLElement,
+  result: DrawResult | null,
+  focused: boolean,
+  rays: number,
+): void {
+  const origin = overlay.getBoundingClientRect();
+  overlay.dataset.labelBoxes = JSON.stringify(result ? result.labels.map((b) => pageBox(b, origin)) : []);
+  overlay.dataset.hitBox = result?.hitBox ? JSON.stringify(pageBox(result.hitBox, origin)) : "";
+  overlay.dataset.focus = focused ? "on" : "off";
+  overlay.dataset.rays = String(rays);
+  overlay.dataset.labelsDropped = String(result?.dropped ?? 0);
 }
 
 /**
@@ -45,6 +79,7 @@ export function drawOptions(
     pixelScale,
     highlight: focus.highlight(),
     pending: focus.pending(),
+    selected: focus.selected?.() ?? null,
     settings: tree?.settings ?? info.render,
     farDistance: farDistanceFor(info),
     labels,

@@ -12,9 +12,11 @@ import { validateScene } from "../../edit/validateScene";
 import { ImageView, OverlaySwitch } from "../../inspect/imageView";
 import { InspectView } from "../../inspect/inspectView";
 import type { RayFocus } from "../../inspect/overlay";
+import { RayFilter } from "../../inspect/rayFilter";
 import { TreePanel } from "../../inspect/treePanel";
 import { EpsilonLab } from "../../labs/epsilonLab";
 import { SpeedPanel } from "../../labs/speedPanel";
+import { ColumnSplitter } from "../../lib/columnSplitter";
 import { $ } from "../../lib/dom";
 import { parseState } from "../../lib/urlState";
 import { LessonPanel, sceneTitle } from "../../teach/lessonPanel";
@@ -49,10 +51,22 @@ const stepper = new Stepper($<HTMLDivElement>("stepper"), {
   treeEl,
   onChange: (step) => app.setView({ step }),
 });
+// Focus mode and the depth filter (F, D): which rays both overlays draw.
+const rayFilter = new RayFilter(
+  {
+    focus: document.getElementById("focus-toggle") as HTMLButtonElement | null,
+    depth: document.getElementById("depth-filter") as HTMLSelectElement | null,
+  },
+  () => drawOverlays(),
+);
 const focus: RayFocus = {
   // while stepping, the current step's ray is highlighted and what is not yet computed is faint
   highlight: () => app.state.highlight ?? stepper.current(),
   pending: () => stepper.pending(),
+  // focus mode follows the ray chosen in the tree panel, else the stepper's (not the pointer over the image)
+  selected: () => (app.state.highlightFromView ? null : app.state.highlight) ?? stepper.current(),
+  rays: (flat) => rayFilter.visible(flat, focus.selected?.() ?? null),
+  focused: () => rayFilter.focused,
 };
 
 const settings = new SettingsPanel(app, {
@@ -111,6 +125,10 @@ const drawOverlays = () => {
   inspect.drawOverlay();
 };
 // The overlays follow the tree, the highlighted ray, the stepper's step and presenter mode.
+store.watch(
+  (s) => s.flat,
+  (flat) => rayFilter.setTree(flat),
+);
 store.watch((s) => s.tree, drawOverlays);
 store.watch((s) => s.highlight, drawOverlays);
 store.watch((s) => s.view.step, drawOverlays);
@@ -154,9 +172,40 @@ const presenter = new Presenter({
   onToggle: (on) => app.setView({ presenter: on }),
   advance: () => stepper.act("next"),
   back: () => stepper.act("back"),
+  panelsButton: document.getElementById("presenter-panels") as HTMLButtonElement | null,
+  onLayout: () => {
+    image.refit();
+    drawOverlays();
+  },
 });
+// The splitter between the image column and the stepper's (layout.css).
+const layoutGrid = document.querySelector<HTMLElement>("main.layout");
+if (layoutGrid)
+  new ColumnSplitter({
+    grid: layoutGrid,
+    first: imageStack.closest<HTMLElement>(".image-panel") ?? imageStack,
+    second: $<HTMLElement>("stepper-panel"),
+    initial: 56,
+    min: 30,
+    max: 75,
+    storageKey: "raytree.layout.mainColumn",
+    storage: (() => {
+      try {
+        return window.localStorage;
+      } catch {
+        return null;
+      }
+    })(),
+    onChange: () => image.refit(),
+  });
 document.addEventListener("keydown", (ev) => {
-  if (presenter.handleKey(ev) || overlaySwitch.handleKey(ev) || stepper.handleKey(ev)) ev.preventDefault();
+  if (
+    presenter.handleKey(ev) ||
+    overlaySwitch.handleKey(ev) ||
+    rayFilter.handleKey(ev) ||
+    stepper.handleKey(ev)
+  )
+    ev.preventDefault();
 });
 
 // The labs: the epsilon lab in the settings panel (next to the offset and epsilon it drives), the
