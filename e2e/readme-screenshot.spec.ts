@@ -1,8 +1,8 @@
-// Regenerates docs/screenshot.png for the README: UPDATE_SCREENSHOT=1 npx playwright test readme-screenshot
+// Regenerates docs/screenshot.png for the README: npm run screenshots (every @screenshot test)
 import { test, waitRendered, waitTree } from "./fixtures";
 import { clickPixel, glassSpherePixel, repo, sceneInfo } from "./helpers";
 
-test("README screenshot", async ({ page }) => {
+test("@screenshot README screenshot", async ({ page }) => {
   test.skip(!process.env.UPDATE_SCREENSHOT, "set UPDATE_SCREENSHOT=1 to regenerate docs/screenshot.png");
   await page.setViewportSize({ width: 1360, height: 860 });
   await page.emulateMedia({ colorScheme: "dark" });

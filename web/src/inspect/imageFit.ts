@@ -2,7 +2,8 @@
 // height) that fits the room it has, so it grows with the window instead of a fixed column. The
 // room is its frame's width and, outside presenter mode, the window's height less the header (the
 // image never needs scrolling to be seen whole); when the page's CSS sets `--fit: height` on the
-// frame (presenter mode: the page is one screen, the image beside the stepper), the frame's height. A scale of 2 or more snaps to the integer below
+// frame (presenter mode: the page is one screen, the image beside the stepper), the frame's height;
+// `--fit: width` (phones and tablets: one column that scrolls) the frame's width alone. A scale of 2 or more snaps to the integer below
 // it when that keeps 90 % of the size, so the pixels stay square and even on a projector.
 
 /** Vertical room kept outside presenter mode for the panel's head and status lines, CSS px. */
@@ -37,9 +38,26 @@ export class ImageFit {
     // The page's CSS says whether the frame's height is the room (presenter mode's one-screen grid).
     const padX = Number.parseFloat(cs.paddingLeft) + Number.parseFloat(cs.paddingRight) || 0;
     const w = this.frame.clientWidth - padX;
-    if (cs.getPropertyValue("--fit").trim() === "height") {
+    const fit = cs.getPropertyValue("--fit").trim();
+    if (fit === "width") return { w, h: Number.POSITIVE_INFINITY };
+    if (fit === "height") {
+      // The image's column is as wide as the image (presenter mode): its room is the grid's width
+      // less `--fit-reserve` px kept for the other column, the gap and the panel's own padding.
       const padY = Number.parseFloat(cs.paddingTop) + Number.parseFloat(cs.paddingBottom) || 0;
-      return { w, h: this.frame.clientHeight - padY };
+      const grid = this.frame.closest<HTMLElement>(".layout");
+      const panel = this.frame.parentElement;
+      const reserve = Number.parseFloat(cs.getPropertyValue("--fit-reserve")) || 0;
+      let room = w;
+      if (grid && panel) {
+        const g = getComputedStyle(grid);
+        const inner =
+          grid.clientWidth -
+          (Number.parseFloat(g.paddingLeft) || 0) -
+          (Number.parseFloat(g.paddingRight) || 0) -
+          (Number.parseFloat(g.columnGap) || 0);
+        room = inner - reserve - (panel.offsetWidth - this.frame.clientWidth) - padX;
+      }
+      return { w: Math.max(100, room), h: this.frame.clientHeight - padY };
     }
     const top = document.querySelector<HTMLElement>("header.top")?.offsetHeight ?? 0;
     return { w, h: Math.max(200, window.innerHeight - top - CHROME_PX) };

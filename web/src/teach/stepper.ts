@@ -40,6 +40,15 @@ export const SHORTCUTS: readonly [string, string, string][] = [
   ["stop", "Escape", "stop stepping (show the whole tree)"],
 ];
 
+/** Keys of the page that are not the stepper's (inspect/imageView.ts, inspect/rayFilter.ts, presenter.ts). */
+export const PAGE_KEYS: readonly [string[], string][] = [
+  [["H"], "hide / show the rays over the image and the inspection view"],
+  [["F"], "focus mode (the path to the selected ray and its children) / every ray"],
+  [["D"], "draw rays down to the next tree depth (Shift+D: the previous)"],
+  [["P"], "presenter mode on / off"],
+  [["T"], "presenter mode: show / hide the ray tree and the inspection view"],
+];
+
 type Action = "next" | "back" | "over" | "out" | "end" | "restart" | "stop";
 
 const LABELS: Record<Action, string> = {
@@ -166,6 +175,18 @@ export class Stepper {
       const dd2 = el("dd");
       dd2.textContent = "presenter mode: advance (PgUp: back)";
       dl.append(dt, dd, dt2, dd2);
+      // the page's other keys (the overlays and presenter mode), listed here so there is one help
+      for (const [keys, what] of PAGE_KEYS) {
+        const k = el("dt");
+        for (const key of keys) {
+          const kb = el("kbd");
+          kb.textContent = key;
+          k.append(kb, " ");
+        }
+        const d = el("dd");
+        d.textContent = what;
+        dl.append(k, d);
+      }
       help.append(sum, dl);
       root.append(bar, this.titleEl, this.formulaEl, cols, help);
     }

@@ -1,0 +1,248 @@
+// The page's layout in the rooms it is used in (issue 12): a projector in presenter mode (the image
+// at least 60 % of the screen's height beside the stepper, the tree and inspection view one key
+// away), a desktop (the image grows with the window, the columns resize), a phone and a tablet (no
+// sideways scrolling, the image full width, panels stacked image → stepper → tree → lesson, a tap
+// picks a pixel, one finger orbits and two pinch the inspection view). Screenshots for the README
+// (@screenshot, with UPDATE_SCREENSHOT=1: npm run screenshots).
+import { readFileSync } from "node:fs";
+import { join } from "node:path";
+import type { Page } from "@playwright/test";
+import { expect, test, waitRendered, waitTree } from "./fixtures";
+import { repo } from "./helpers";
+
+const lessonPixel = (id: string) =>
+  (JSON.parse(readFileSync(join(repo, "lessons", id, "lesson.json"), "utf8")) as { pixel: [number, number] })
+    .pixel;
+
+const box = async (page: Page, selector: string) => {
+  const b = await page.locator(selector).first().boundingBox();
+  if (!b) throw new Error(`${selector} has no box`);
+  return b;
+};
+
+/** The page has no sideways scrolling. */
+const noSidewaysScroll = (page: Page) =>
+  page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, inner: window.innerWidth }));
+
+for (const [w, h] of [
+  [1280, 720],
+  [1920, 1080],
+] as const) {
+  test(`presenter mode at ${w}×${h}: the image takes ≥ 60 % of the height beside the stepper`, async ({
+    page,
+  }) => {
+    await page.setViewportSize({ width: w, height: h });
+    for (const id of ["classroom", "reflection"]) {
+      await page.goto(`./?lesson=${id}&presenter=1`);
+      await waitTree(page, lessonPixel(id));
+      await waitRendered(page);
+      const img = await box(page, "#image");
+      expect(img.height, `${id}: the image's height`).toBeGreaterThanOrEqual(0.6 * h);
+      // all of it on the screen, without scrolling
+      expect(img.y).toBeGreaterThanOrEqual(0);
+      expect(img.y + img.height).toBeLessThanOrEqual(h + 0.5);
+      expect(img.x + img.width).toBeLessThanOrEqual(w);
+      // the stepper beside it, the step's formula and call stack in large type
+      const step = await box(page, "#stepper-panel");
+      expect(step.x).toBeGreaterThanOrEqual(img.x + img.width);
+      expect(step.y + step.height).toBeLessThanOrEqual(h + 0.5);
+      await page.locator("body").click({ position: { x: 2, y: 2 } });
+      await page.keyboard.press("PageDown");
+      await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "0");
+      await page.keyboard.press("PageDown");
+      const sizes = await page.evaluate(() => ({
+        formula: Number.parseFloat(
+          getComputedStyle(document.querySelector(".step-formula") as Element).fontSize,
+        ),
+        stack: Number.parseFloat(getComputedStyle(document.querySelector(".call-stack") as Element).fontSize),
+      }));
+      expect(sizes.formula).toBeGreaterThanOrEqual(28);
+      expect(sizes.stack).toBeGreaterThanOrEqual(20);
+      // the tree and inspection view are one key away, not always on screen
+      await expect(page.locator("#tree-panel")).toBeHidden();
+      await expect(page.locator(".inspect-panel")).toBeHidden();
+      await page.keyboard.press("t");
+      await expect(page.locator("#tree-panel")).toBeVisible();
+      await expect(page.locator(".inspect-panel")).toBeVisible();
+      await expect(page.getByTestId("presenter-panels")).toHaveAttribute("aria-pressed", "true");
+      const tree = await box(page, "#tree-panel");
+      expect(tree.y + tree.height).toBeLessThanOrEqual(h + 0.5);
+      await page.keyboard.press("t");
+      await expect(page.locator("#tree-panel")).toBeHidden();
+      // Page Up (a clicker's back) still steps
+      await page.keyboard.press("PageUp");
+      await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "0");
+      expect((await noSidewaysScroll(page)).scroll).toBeLessThanOrEqual(w);
+    }
+  });
+}
+
+test("desktop: the image grows with the window and the columns resize", async ({ page }) => {
+  const id = "classroom";
+  await page.setViewportSize({ width: 1440, height: 1000 });
+  await page.goto(`./?lesson=${id}`);
+  await waitTree(page, lessonPixel(id));
+  await waitRendered(page);
+  const size = await page.locator("#image").evaluate((c: HTMLCanvasElement) => [c.width, c.height]);
+  const at1440 = await box(page, "#image");
+  // at least its own size (512 px), all of it on the screen
+  expect(at1440.width).toBeGreaterThanOrEqual(size[0] ?? 0);
+  expect(at1440.y + at1440.height).toBeLessThanOrEqual(1000);
+  // the lesson text under the image, in the image's column
+  const lesson = await box(page, "[data-testid=lesson-body]");
+  expect(lesson.y).toBeGreaterThan(at1440.y + at1440.height);
+  expect(lesson.x).toBeLessThan(at1440.x + at1440.width);
+  await page.setViewportSize({ width: 1920, height: 1200 });
+  await expect.poll(async () => (await box(page, "#image")).width).toBeGreaterThan(at1440.width + 50);
+  // the splitter between the columns: keys narrow and widen the image's column
+  const split = page.getByTestId("column-splitter");
+  await expect(split).toBeVisible();
+  const before = (await box(page, "#image")).width;
+  await split.focus();
+  for (let i = 0; i < 4; i++) await split.press("ArrowLeft");
+  await expect.poll(async () => (await box(page, "#image")).width).toBeLessThan(before - 40);
+  await split.press("Home");
+  await expect.poll(async () => (await box(page, "#image")).width).toBeCloseTo(before, 0);
+  // and a drag
+  const s = await box(page, "[data-testid=column-splitter]");
+  await page.mouse.move(s.x + s.width / 2, s.y + 100);
+  await page.mouse.down();
+  await page.mouse.move(s.x + s.width / 2 - 200, s.y + 100, { steps: 4 });
+  await page.mouse.up();
+  await expect.poll(async () => (await box(page, "#image")).width).toBeLessThan(before - 100);
+  expect(await page.evaluate(() => localStorage.getItem("raytree.layout.mainColumn"))).not.toBeNull();
+  await page.evaluate(() => localStorage.removeItem("raytree.layout.mainColumn"));
+});
+
+for (const [name, w, h] of [
+  ["phone", 390, 844],
+  ["tablet", 768, 1024],
+] as const) {
+  test.describe(`${name} ${w}×${h}`, () => {
+    test.use({ viewport: { width: w, height: h }, hasTouch: true, isMobile: false });
+
+    test(`${name}: no sideways scrolling, the image full width, panels stacked, a tap picks a pixel`, async ({
+      page,
+    }) => {
+      for (const id of ["classroom", "transmission"]) {
+        await page.goto(`./?lesson=${id}`);
+        await waitTree(page, lessonPixel(id));
+        await waitRendered(page);
+        const s = await noSidewaysScroll(page);
+        expect(s.scroll, `${id}: the page's width`).toBeLessThanOrEqual(s.inner);
+        // the page's width less any scroll bar
+        const client = await page.evaluate(() => document.body.getBoundingClientRect().width);
+        const img = await box(page, "#image");
+        expect(img.width, `${id}: the image's width`).toBeGreaterThanOrEqual(client - 2);
+        const order = await Promise.all(
+          ["#image", "#stepper-panel", "#tree-panel", "#lesson-panel"].map(
+            async (sel) => (await box(page, sel)).y,
+          ),
+        );
+        for (let i = 1; i < order.length; i++) expect(order[i]).toBeGreaterThan(order[i - 1] ?? 0);
+      }
+      // a tap on the image picks the pixel under the finger
+      await page.locator("#image").scrollIntoViewIfNeeded();
+      const img = await box(page, "#image");
+      const size = await page.locator("#image").evaluate((c: HTMLCanvasElement) => [c.width, c.height]);
+      const [pw, ph] = [size[0] ?? 1, size[1] ?? 1];
+      const target: [number, number] = [Math.floor(pw * 0.3), Math.floor(ph * 0.6)];
+      await page.touchscreen.tap(
+        img.x + ((target[0] + 0.5) * img.width) / pw,
+        img.y + ((target[1] + 0.5) * img.height) / ph,
+      );
+      await waitTree(page, target);
+      await expect(page.getByTestId("selected-pixel")).toHaveText(`${target[0]},${target[1]}`);
+    });
+
+    test(`${name}: one finger orbits and two pinch the inspection view`, async ({ page }) => {
+      const id = "reflection";
+      await page.goto(`./?lesson=${id}`);
+      await waitTree(page, lessonPixel(id));
+      await waitRendered(page);
+      const stack = page.locator("#inspect-stack");
+      await stack.scrollIntoViewIfNeeded();
+      await page.waitForFunction(
+        () => document.getElementById("inspect-stack")?.dataset.renderState === "done",
+      );
+      const b = await box(page, "#inspect-stack");
+      const cx = b.x + b.width / 2;
+      const cy = b.y + b.height / 2;
+      const cdp = await page.context().newCDPSession(page);
+      const touch = (type: "touchStart" | "touchMove" | "touchEnd", points: { x: number; y: number }[]) =>
+        cdp.send("Input.dispatchTouchEvent", {
+          type,
+          touchPoints: points.map((p, i) => ({ x: p.x, y: p.y, id: i, radiusX: 4, radiusY: 4, force: 1 })),
+        });
+      const orbit = () =>
+        page.evaluate(
+          () =>
+            (
+              window as unknown as {
+                rayTreeLab: { state(): { orbit: { yaw: number; distance: number } | null } };
+              }
+            ).rayTreeLab.state().orbit,
+        );
+      // one finger across: the orbit turns
+      await touch("touchStart", [{ x: cx - 40, y: cy }]);
+      for (let i = 1; i <= 5; i++) await touch("touchMove", [{ x: cx - 40 + i * 16, y: cy }]);
+      await touch("touchEnd", []);
+      await expect.poll(async () => (await orbit())?.yaw ?? null).not.toBeNull();
+      const turned = await orbit();
+      // two fingers apart: zoom in (the orbit's distance shrinks)
+      await touch("touchStart", [
+        { x: cx - 20, y: cy },
+        { x: cx + 20, y: cy },
+      ]);
+      for (let i = 1; i <= 5; i++)
+        await touch("touchMove", [
+          { x: cx - 20 - i * 12, y: cy },
+          { x: cx + 20 + i * 12, y: cy },
+        ]);
+      await touch("touchEnd", []);
+      await expect
+        .poll(async () => (await orbit())?.distance ?? Number.POSITIVE_INFINITY)
+        .toBeLessThan((turned?.distance ?? 0) * 0.6);
+    });
+  });
+}
+
+// ---------------------------------------------------------------------------------------------- screenshots
+const shots = !process.env.UPDATE_SCREENSHOT;
+
+test("@screenshot presenter mode at 1280×720 (docs/presenter.png)", async ({ page }) => {
+  test.skip(shots, "set UPDATE_SCREENSHOT=1 (npm run screenshots) to regenerate docs/presenter.png");
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.emulateMedia({ colorScheme: "dark" });
+  await page.goto("./?lesson=classroom&presenter=1");
+  await waitTree(page, lessonPixel("classroom"));
+  await waitRendered(page);
+  await page.locator("body").click({ position: { x: 2, y: 2 } });
+  for (let i = 0; i < 6; i++) await page.keyboard.press("PageDown");
+  await page.screenshot({ path: `${repo}/docs/presenter.png` });
+});
+
+test("@screenshot focus mode on the classroom pixel (docs/focus-mode.png)", async ({ page }) => {
+  test.skip(shots, "set UPDATE_SCREENSHOT=1 (npm run screenshots) to regenerate docs/focus-mode.png");
+  await page.setViewportSize({ width: 1440, height: 1000 });
+  await page.emulateMedia({ colorScheme: "dark" });
+  await page.goto("./?lesson=classroom");
+  await waitTree(page, lessonPixel("classroom"));
+  await waitRendered(page);
+  await page.locator("body").click({ position: { x: 2, y: 2 } });
+  for (let i = 0; i < 12; i++) await page.keyboard.press("n");
+  await expect(page.locator("#overlay")).toHaveAttribute("data-focus", "on");
+  await page.locator(".image-panel").screenshot({ path: `${repo}/docs/focus-mode.png` });
+});
+
+test.describe("phone screenshot", () => {
+  test.use({ viewport: { width: 390, height: 844 }, hasTouch: true });
+  test("@screenshot the phone layout (docs/phone.png)", async ({ page }) => {
+    test.skip(shots, "set UPDATE_SCREENSHOT=1 (npm run screenshots) to regenerate docs/phone.png");
+    await page.emulateMedia({ colorScheme: "dark" });
+    await page.goto("./?lesson=transmission");
+    await waitTree(page, lessonPixel("transmission"));
+    await waitRendered(page);
+    await page.screenshot({ path: `${repo}/docs/phone.png` });
+  });
+});
