@@ -12,6 +12,8 @@ test("@screenshot README screenshot", async ({ page }) => {
   await clickPixel(page, pixel[0] + 18, pixel[1] - 30);
   await waitTree(page, [pixel[0] + 18, pixel[1] - 30]);
   await page.waitForFunction(() => document.getElementById("inspect-stack")?.dataset.renderState === "done");
-  await page.locator("[data-testid=ray-node][data-kind=transmitted] .node-row").first().hover();
+  // the first transmitted ray focused in the tree (highlighted in both views), the page at its top
+  await page.locator("[data-testid=ray-node][data-kind=transmitted]").first().focus();
+  await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: `${repo}/docs/screenshot.png` });
 });
