@@ -225,6 +225,9 @@ test("keyboard: arrow keys move the pixel, the tree is navigable, inspection vie
   await page.keyboard.press("Shift+ArrowDown");
   await waitTree(page, [pixel[0] + 1, pixel[1] + 10]);
 
+  // The tree may sit below the image (layout.css): focusing it scrolls the page, and a mouse left
+  // over the image or a row would then hover whatever comes under it. Park it in the page's margin.
+  await page.mouse.move(1, 1);
   const root = page.locator("[data-testid=ray-node][data-node-id='0']");
   await root.focus();
   await page.keyboard.press("ArrowDown");
@@ -238,6 +241,8 @@ test("keyboard: arrow keys move the pixel, the tree is navigable, inspection vie
   await expect(root).toHaveAttribute("aria-expanded", "true");
 
   const inspect = page.getByTestId("inspect");
+  // the inspection view may sit below the fold (layout.css): bring it on screen before dragging
+  await inspect.scrollIntoViewIfNeeded();
   const box = await inspect.boundingBox();
   if (!box) throw new Error("no inspection canvas");
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);

@@ -69,8 +69,13 @@ for (const [w, h] of [
       expect(tree.y + tree.height).toBeLessThanOrEqual(h + 0.5);
       await page.keyboard.press("t");
       await expect(page.locator("#tree-panel")).toBeHidden();
-      // Page Up (a clicker's back) still steps
+      // Page Up (a clicker's back) still steps, and so do the arrows some clickers send
       await page.keyboard.press("PageUp");
+      await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "0");
+      await page.locator("body").click({ position: { x: 2, y: 2 } });
+      await page.keyboard.press("ArrowRight");
+      await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "1");
+      await page.keyboard.press("ArrowLeft");
       await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "0");
       expect((await noSidewaysScroll(page)).scroll).toBeLessThanOrEqual(w);
     }

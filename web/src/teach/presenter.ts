@@ -2,9 +2,10 @@
 // large as fits (at least 60 % of the height) beside the stepper's formula, numbers and call stack
 // in large type (layout.css), thicker rays (overlay.ts reads body.presenter), high contrast, the
 // render dimmed while a tree is shown. The ray tree and the inspection view are one key away (T, or
-// the "Tree & view" button) in a drawer over the stepper's column. A clicker's keys step: Page Down
-// or Space (when no control has the focus) advance the stepper, Page Up goes back; the arrow keys
-// move the selected pixel when the image has the focus. Toggle the mode with the button or P.
+// the "Tree & view" button) in a drawer over the stepper's column. A clicker's keys step: Page Down,
+// → / ↓ or Space advance the stepper, Page Up and ← / ↑ go back (the arrows and Space only when no
+// control that uses them has the focus: on the image the arrows move the selected pixel). Toggle
+// the mode with the button or P.
 
 export interface PresenterOptions {
   button: HTMLButtonElement | null;
@@ -71,11 +72,15 @@ export class Presenter {
       return true;
     }
     const onControl = !!t?.closest("button, a, summary, [role=tree], [role=application]");
-    if (ev.key === "PageDown" || (ev.key === " " && !onControl)) {
+    // Some clickers send the arrow keys: → and ↓ advance, ← and ↑ go back, unless a control that
+    // uses them has the focus (the image moves its pixel, the tree its row, the view orbits).
+    const arrowNext = !onControl && (ev.key === "ArrowRight" || ev.key === "ArrowDown");
+    const arrowBack = !onControl && (ev.key === "ArrowLeft" || ev.key === "ArrowUp");
+    if (ev.key === "PageDown" || arrowNext || (ev.key === " " && !onControl)) {
       this.o.advance();
       return true;
     }
-    if (ev.key === "PageUp") {
+    if (ev.key === "PageUp" || arrowBack) {
       this.o.back();
       return true;
     }

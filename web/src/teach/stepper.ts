@@ -171,9 +171,9 @@ export class Stepper {
       const dd = el("dd");
       dd.textContent = "a node in the ray tree jumps to its step";
       const dt2 = el("dt");
-      dt2.innerHTML = "<kbd>Space</kbd> <kbd>PgDn</kbd>";
+      dt2.innerHTML = "<kbd>Space</kbd> <kbd>PgDn</kbd> <kbd>→</kbd>";
       const dd2 = el("dd");
-      dd2.textContent = "presenter mode: advance (PgUp: back)";
+      dd2.textContent = "presenter mode: advance (PgUp, ←: back)";
       dl.append(dt, dd, dt2, dd2);
       // the page's other keys (the overlays and presenter mode), listed here so there is one help
       for (const [keys, what] of PAGE_KEYS) {
