@@ -72,8 +72,10 @@ export class ImageFit {
       return;
     }
     const f = fitSize(width, height, this.room());
-    this.stack.style.width = `${f.w}px`;
-    this.stack.style.height = `${f.h}px`;
-    this.stack.dataset.scale = f.scale.toFixed(3);
+    // only a change is written: a write invalidates the page's layout (costly beside a big tree)
+    const [w, h, scale] = [`${f.w}px`, `${f.h}px`, f.scale.toFixed(3)];
+    if (this.stack.style.width !== w) this.stack.style.width = w;
+    if (this.stack.style.height !== h) this.stack.style.height = h;
+    if (this.stack.dataset.scale !== scale) this.stack.dataset.scale = scale;
   }
 }

@@ -353,12 +353,14 @@ export class ImageView {
       publishDrawing(overlay, null, this.focusedMode(), 0);
       return;
     }
-    const scale = canvas.getBoundingClientRect().width / info.camera.width;
+    // the overlay covers the canvas exactly: one box for the scale and the published label boxes
+    const rect = canvas.getBoundingClientRect();
+    const scale = rect.width / info.camera.width;
     const result = drawTree(g, info.camera, rays, drawOptions(this.focus, info, tree, scale, true), {
       primaryAsPoint: true,
     });
     this.drawn = result.segments;
-    publishDrawing(overlay, result, this.focusedMode(), rays.length);
+    publishDrawing(overlay, result, this.focusedMode(), rays.length, rect);
   }
 
   /** Focus mode in effect (the page's filter says; without one, never). */

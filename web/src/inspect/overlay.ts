@@ -35,13 +35,16 @@ export function publishDrawing(
   result: DrawResult | null,
   focused: boolean,
   rays: number,
+  origin: DOMRect = overlay.getBoundingClientRect(),
 ): void {
-  const origin = overlay.getBoundingClientRect();
-  overlay.dataset.labelBoxes = JSON.stringify(result ? result.labels.map((b) => pageBox(b, origin)) : []);
-  overlay.dataset.hitBox = result?.hitBox ? JSON.stringify(pageBox(result.hitBox, origin)) : "";
-  overlay.dataset.focus = focused ? "on" : "off";
-  overlay.dataset.rays = String(rays);
-  overlay.dataset.labelsDropped = String(result?.dropped ?? 0);
+  const set = (k: string, v: string) => {
+    if (overlay.dataset[k] !== v) overlay.dataset[k] = v;
+  };
+  set("labelBoxes", JSON.stringify(result ? result.labels.map((b) => pageBox(b, origin)) : []));
+  set("hitBox", result?.hitBox ? JSON.stringify(pageBox(result.hitBox, origin)) : "");
+  set("focus", focused ? "on" : "off");
+  set("rays", String(rays));
+  set("labelsDropped", String(result?.dropped ?? 0));
 }
 
 /**

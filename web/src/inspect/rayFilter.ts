@@ -136,7 +136,8 @@ export class RayFilter {
   private sync(): void {
     const on = this.focused;
     const b = this.e.focus;
-    if (b) {
+    // only changes are written: a DOM write beside a tree of thousands of rows costs a relayout
+    if (b && b.getAttribute("aria-pressed") !== String(on)) {
       b.setAttribute("aria-pressed", String(on));
       b.textContent = on ? "Show all rays" : "Focus";
       b.title = on
@@ -158,7 +159,8 @@ export class RayFilter {
           }),
         );
       }
-      d.value = this.s.maxDepth === null ? "" : String(this.s.maxDepth);
+      const value = this.s.maxDepth === null ? "" : String(this.s.maxDepth);
+      if (d.value !== value) d.value = value;
     }
   }
 }

@@ -109,7 +109,9 @@ export class ColumnSplitter {
     const a = this.o.first.getBoundingClientRect();
     const b = this.o.second.getBoundingClientRect();
     const twoColumns = a.width > 0 && b.width > 0 && b.left >= a.right - 1;
-    this.el.hidden = !twoColumns;
-    if (twoColumns) this.el.style.left = `${(a.right + b.left) / 2 - g.left}px`;
+    // only a change is written (a write invalidates the layout)
+    if (this.el.hidden !== !twoColumns) this.el.hidden = !twoColumns;
+    const left = `${Math.round((a.right + b.left) / 2 - g.left)}px`;
+    if (twoColumns && this.el.style.left !== left) this.el.style.left = left;
   }
 }
