@@ -1,8 +1,8 @@
-// Regenerates docs/screenshot.png for the README: UPDATE_SCREENSHOT=1 npx playwright test readme-screenshot
+// Regenerates docs/screenshot.png for the README: npm run screenshots (every @screenshot test)
 import { test, waitRendered, waitTree } from "./fixtures";
 import { clickPixel, glassSpherePixel, repo, sceneInfo } from "./helpers";
 
-test("README screenshot", async ({ page }) => {
+test("@screenshot README screenshot", async ({ page }) => {
   test.skip(!process.env.UPDATE_SCREENSHOT, "set UPDATE_SCREENSHOT=1 to regenerate docs/screenshot.png");
   await page.setViewportSize({ width: 1360, height: 860 });
   await page.emulateMedia({ colorScheme: "dark" });
@@ -12,6 +12,8 @@ test("README screenshot", async ({ page }) => {
   await clickPixel(page, pixel[0] + 18, pixel[1] - 30);
   await waitTree(page, [pixel[0] + 18, pixel[1] - 30]);
   await page.waitForFunction(() => document.getElementById("inspect-stack")?.dataset.renderState === "done");
-  await page.locator("[data-testid=ray-node][data-kind=transmitted] .node-row").first().hover();
+  // the first transmitted ray focused in the tree (highlighted in both views), the page at its top
+  await page.locator("[data-testid=ray-node][data-kind=transmitted]").first().focus();
+  await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: `${repo}/docs/screenshot.png` });
 });
