@@ -15,6 +15,7 @@ pub mod offset;
 pub mod optics;
 pub mod options;
 pub mod phong;
+pub mod pixel_stats;
 pub mod real;
 pub mod recorder;
 pub mod render;

@@ -4,6 +4,7 @@
 use crate::camera::{Camera, CameraSpec};
 use crate::diagnostics::{Diagnostic, Report};
 use crate::options::{apply_overrides, RenderOptions, TermSwitches};
+use crate::pixel_stats::{stats_tile, PixelStats, STATS_WORDS};
 use crate::render::{page_tree, render_tile, self_hit_mask};
 use crate::scene::parse_camera;
 use crate::scene::{load, ObjectInfo, ObjectType, Scene};
@@ -97,6 +98,31 @@ impl Session {
             (x, y, w, h),
             &mut out,
         );
+        out
+    }
+
+    /// The statistics render of a (clipped) tile: `STATS_WORDS` words per pixel, row-major
+    /// (`PixelStats::to_words`), then the pixel's RGBA8 packed little-endian (the bytes of
+    /// `render_tile`, so a view gets the image with its statistics); `last_counts` gets its
+    /// rays, which equal `render_tile`'s.
+    pub fn stats_tile(&mut self, x: u32, y: u32, w: u32, h: u32) -> Vec<u32> {
+        let (x, y, w, h) = self.clip(x, y, w, h);
+        let n = (w as usize) * (h as usize);
+        let mut stats = vec![PixelStats::default(); n];
+        let mut rgba = vec![0u8; n * 4];
+        self.last_counts = stats_tile(
+            &self.scene,
+            &self.options,
+            &self.camera,
+            (x, y, w, h),
+            &mut stats,
+            Some(&mut rgba),
+        );
+        let mut out = Vec::with_capacity(n * (STATS_WORDS + 1));
+        for (s, px) in stats.iter().zip(rgba.chunks_exact(4)) {
+            out.extend_from_slice(&s.to_words());
+            out.push(u32::from_le_bytes([px[0], px[1], px[2], px[3]]));
+        }
         out
     }
 

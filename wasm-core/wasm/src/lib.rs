@@ -80,6 +80,15 @@ impl Tracer {
         self.session.self_hit_mask(x, y, w, h)
     }
 
+    /// The statistics of every pixel of a tile (clipped to the image), 10 words a pixel,
+    /// row-major: rays cast (primary, reflected, transmitted, shadow), deepest depth, tree nodes,
+    /// pruned reasons (bits: max_depth, min_contribution, total_internal_reflection,
+    /// light_behind_surface, ray_budget), blocked shadow rays, self-intersections, and the
+    /// pixel's RGBA8 packed little-endian (docs/aov.md). `last_counts` then gives its rays.
+    pub fn stats_tile(&mut self, x: u32, y: u32, w: u32, h: u32) -> Vec<u32> {
+        self.session.stats_tile(x, y, w, h)
+    }
+
     /// `[primary, reflected, transmitted, shadow]` rays cast by the last `render_tile`, then the
     /// number of its pixels that spent their ray budget.
     pub fn last_counts(&self) -> Vec<u32> {

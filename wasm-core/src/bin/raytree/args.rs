@@ -137,9 +137,20 @@ pub struct RenderArgs {
     /// acceleration structure
     #[arg(long)]
     pub stats: bool,
+    /// Write a map of what the recursion did at every pixel instead of the image: rays cast,
+    /// deepest depth, tree nodes, the stop reason, blocked shadow rays or self-intersections
+    /// (docs/aov.md)
+    #[arg(long, value_name = "MAP", value_parser = PossibleValuesParser::new(AOV_MAPS))]
+    pub aov: Option<String>,
+    /// Write every pixel's statistics, the totals and histograms as JSON (docs/aov.md)
+    #[arg(long, value_name = "PATH", allow_hyphen_values = true)]
+    pub aov_json: Option<String>,
     #[command(flatten)]
     pub overrides: Overrides,
 }
+
+/// The maps `--aov` writes (`raytree::pixel_stats::AovMap` names).
+pub const AOV_MAPS: [&str; 6] = ["rays", "depth", "nodes", "stop", "shadow", "selfhit"];
 
 #[derive(Args, Debug)]
 pub struct TreeArgs {

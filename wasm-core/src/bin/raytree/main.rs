@@ -11,6 +11,7 @@ mod tree_text;
 use args::{Cmd, Overrides, TreeFormat};
 use raytree::diagnostics::Diagnostic;
 use raytree::options::{apply_overrides, RenderOptions};
+use raytree::pixel_stats::{map_rgba, stats_image, AovMap, AovReport};
 use raytree::render::{page_tree, render_image};
 use raytree::scene::{load_edited, Scene};
 use std::io::{BufWriter, Write};
@@ -123,9 +124,28 @@ fn run(command: Cmd) -> Result<(), String> {
                 .threads
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             let start = Instant::now();
-            let (rgba, counts) = render_image(&scene, &opts, &scene.camera, threads);
-            let seconds = start.elapsed().as_secs_f64();
             let (w, h) = (scene.camera.spec.width, scene.camera.spec.height);
+            // The statistics render when a map or the JSON is asked for: the same pixels and
+            // rays as the plain render, with every pixel's statistics recorded on the way.
+            let mut seconds = 0.0;
+            let (rgba, counts) = if a.aov.is_some() || a.aov_json.is_some() {
+                let (rgba, stats, counts) = stats_image(&scene, &opts, &scene.camera, threads);
+                seconds = start.elapsed().as_secs_f64();
+                if let Some(path) = &a.aov_json {
+                    let report = AovReport::new(w, h, &stats, &counts);
+                    let text = serde_json::to_string(&report).map_err(|e| e.to_string())?;
+                    std::fs::write(path, text).map_err(|e| format!("{path}: {e}"))?;
+                }
+                match a.aov.as_deref().and_then(AovMap::from_name) {
+                    Some(map) => (map_rgba(map, &stats), counts),
+                    None => (rgba, counts),
+                }
+            } else {
+                render_image(&scene, &opts, &scene.camera, threads)
+            };
+            if seconds == 0.0 {
+                seconds = start.elapsed().as_secs_f64();
+            }
             write_png(&a.output, w, h, &rgba)?;
             if a.stats {
                 let stats = serde_json::json!({

@@ -335,6 +335,14 @@ export interface WasmTracer {
   /** One byte per pixel of the tile: 1 where the pixel's ray tree has a self-intersection. */
   self_hit_mask(x: number, y: number, w: number, h: number): Uint8Array;
   /**
+   * The statistics of every pixel of a tile (clipped to the image), 10 words a pixel,
+   * row-major: rays cast (primary, reflected, transmitted, shadow), deepest depth, tree nodes,
+   * pruned reasons (bits: max_depth, min_contribution, total_internal_reflection,
+   * light_behind_surface, ray_budget), blocked shadow rays, self-intersections, and the
+   * pixel's RGBA8 packed little-endian (docs/aov.md). `last_counts` then gives its rays.
+   */
+  stats_tile(x: number, y: number, w: number, h: number): Uint32Array;
+  /**
    * `[primary, reflected, transmitted, shadow]` rays cast by the last `render_tile`, then the
    * number of its pixels that spent their ray budget.
    */
