@@ -17,6 +17,8 @@ import { simdPreference, workerName } from "../render/simd";
 import type { TeachHost, TeachState } from "../teach/host";
 import type { Lesson, LessonCatalog } from "../teach/lessons";
 import { withLessonSettings } from "../teach/lessonView";
+import type { ViewsAppState, ViewsHost } from "../views/host";
+import { parseViewsState, type ViewsState, viewsParams } from "../views/viewState";
 
 /** What the problems panel lists; every list is shown under its own heading. */
 export interface Problems {
@@ -33,7 +35,7 @@ export interface Problems {
  * The page's state: what the inspection panels read (inspect/host.ts), what the teaching panels
  * read (teach/host.ts), and the app's own part.
  */
-export interface AppState extends InspectState, TeachState {
+export interface AppState extends InspectState, TeachState, ViewsAppState {
   /** The scene text in use: the lesson's, or the user's edit from the scene box. */
   sceneJson: string;
   problems: Problems;
@@ -45,7 +47,7 @@ export const optionsKey = (s: Readonly<AppState>): string => optionsJsonOf(s.vie
 const sameNumber = (a: number, b: number | undefined) =>
   b !== undefined && Math.abs(a - b) <= 1e-7 * Math.max(1, Math.abs(b));
 
-export class App implements InspectHost, TeachHost {
+export class App implements InspectHost, TeachHost, ViewsHost {
   readonly store: Store<AppState>;
   readonly catalog: LessonCatalog;
   /** The labs' part of the URL (lab=epsilon|speed, preset, highlight, sweep=small; labState.ts). */
@@ -73,6 +75,7 @@ export class App implements InspectHost, TeachHost {
     this.catalog = o.catalog;
     this.workerFactory = o.makeWorker ?? null;
     const lab = parseLabState(o.search);
+    const views = parseViewsState(o.search);
     this.labState = lab.state;
     this.simdPref = simdPreference(o.search);
     this.workerCount = o.view.workers ?? Math.max(1, Math.min(8, navigator.hardwareConcurrency || 2));
@@ -97,7 +100,13 @@ export class App implements InspectHost, TeachHost {
       treeTrace: null,
       highlight: null,
       highlightFromView: false,
-      problems: { load: [], loadWarnings: [], editor: [], url: [...o.urlProblems, ...lab.problems] },
+      problems: {
+        load: [],
+        loadWarnings: [],
+        editor: [],
+        url: [...o.urlProblems, ...lab.problems, ...views.problems],
+      },
+      views: views.state,
       refreshes: 0,
     });
     // New settings: the selected pixel is traced again (the views re-render on the same change).
@@ -162,6 +171,19 @@ export class App implements InspectHost, TeachHost {
     this.setView(patch);
   }
 
+  /** Changes the whole-image views' state (view=, ab=, abmode=; the URL follows). */
+  setViews(patch: Partial<ViewsState>): void {
+    this.store.update({ views: { ...this.state.views, ...patch } });
+    this.writeUrl();
+  }
+
+  /** The tree of pixel (x, y) traced with `options` (the A/B comparison's B), from the click tracer. */
+  async traceWith(options: string, x: number, y: number): Promise<RayTree> {
+    const scene = this.state.scene;
+    if (!scene) throw new Error("no scene");
+    return JSON.parse(await this.inspector.trace(scene.id, options, x, y)) as RayTree;
+  }
+
   /** Renders the image again with the same settings (e.g. to time a frame). */
   refresh(): void {
     this.store.update({ refreshes: this.state.refreshes + 1 });
@@ -169,7 +191,10 @@ export class App implements InspectHost, TeachHost {
 
   /** Rewrites the URL from the view and the labs' state (keeping ?simd= and the fragment). */
   writeUrl(): void {
-    let q = withParams(serializeState(this.view), labParams(this.labState));
+    let q = withParams(
+      withParams(serializeState(this.view), labParams(this.labState)),
+      viewsParams(this.state.views),
+    );
     // ?simd=0|1 (which wasm build the workers run) is not view state, but a link keeps it.
     if (this.simdPref !== "auto") q += `${q ? "&" : "?"}simd=${this.simdPref === "simd" ? 1 : 0}`;
     history.replaceState(null, "", `${location.pathname}${q}${location.hash}`);

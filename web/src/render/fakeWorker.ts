@@ -76,7 +76,8 @@ export class FakeTracerWorker implements WorkerLike {
 
   /** Tile and mask-tile messages posted and not answered yet. */
   tilesHeld(): number {
-    return this.queue.filter((m) => m.type === "tile" || m.type === "mask-tile").length;
+    return this.queue.filter((m) => m.type === "tile" || m.type === "mask-tile" || m.type === "stats-tile")
+      .length;
   }
 
   /** The messages of one type posted so far. */
@@ -158,6 +159,27 @@ export class FakeTracerWorker implements WorkerLike {
         // One self-hit per tile column.
         const rgba = pixels(x, y, w, h, msg.generation);
         return { type: "mask-tile", generation: msg.generation, tile: msg.tile, rgba, count: w, ms: 1 };
+      }
+      case "stats-tile": {
+        if (msg.options.includes("bad")) throw new Error(OPTIONS_ERROR);
+        const { x, y, w, h } = msg.tile;
+        // Pixel (x, y): x rays (1 primary, the rest shadow), depth y % 4, x + 1 nodes, no stops,
+        // and the fake image's colour.
+        const words = new Uint32Array(w * h * 10);
+        const rgba = new Uint32Array(pixels(x, y, w, h, msg.generation));
+        for (let j = 0; j < h; j++)
+          for (let i = 0; i < w; i++) {
+            const k = j * w + i;
+            words.set([1, 0, 0, x + i, (y + j) % 4, x + i + 2, 0, 0, 0, rgba[k] ?? 0], k * 10);
+          }
+        return {
+          type: "stats-tile",
+          generation: msg.generation,
+          tile: msg.tile,
+          words: words.buffer,
+          counts: [w * h, 0, 0, 0],
+          ms: 1,
+        };
       }
       case "trace":
         return {

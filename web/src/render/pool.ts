@@ -32,9 +32,21 @@ export interface RenderListener {
   error(message: string): void;
 }
 
+/** A statistics render's listener (the whole-image views, views/). */
+export interface StatsListener {
+  /** `words`: STATS_WORDS words per pixel of the tile (views/stats.ts). */
+  tile(tile: Tile, words: Uint32Array): void;
+  progress(done: number, total: number): void;
+  done(total: { ms: number; counts: [number, number, number, number] }): void;
+  error(message: string): void;
+}
+
 export class RenderPool {
   private readonly workers: WorkerPool;
   private readonly lane: TileLane<"tile">;
+  /** Statistics tiles for the whole-image views: one at a time per worker, after the image's. */
+  private readonly statsLane: TileLane<"stats-tile">;
+  private statsListener: StatsListener | null = null;
   private readonly now: () => number;
 
   /**
@@ -56,6 +68,7 @@ export class RenderPool {
       deadlines: opts.deadlines,
     });
     this.lane = this.workers.lane("tile", { depth: opts.inFlight ?? 1 });
+    this.statsLane = this.workers.lane("stats-tile");
     this.now = now;
   }
 
@@ -110,12 +123,50 @@ export class RenderPool {
   }
 
   /**
+   * Starts a statistics render of `job`'s tiles. The one in flight is cancelled and its listener
+   * told so (error "cancelled"), so whoever waits on it never waits forever.
+   */
+  renderStats(job: RenderJob, listener: StatsListener): number {
+    this.cancelStats();
+    this.statsListener = listener;
+    const startedAt = this.now();
+    const counts: [number, number, number, number] = [0, 0, 0, 0];
+    const finish = () => {
+      if (this.statsListener === listener) this.statsListener = null;
+    };
+    return this.statsLane.start(job, {
+      tile: (reply) => {
+        for (let k = 0; k < 4; k++) counts[k] = (counts[k] ?? 0) + (reply.counts[k] ?? 0);
+        listener.tile(reply.tile, new Uint32Array(reply.words));
+      },
+      progress: (done, total) => listener.progress(done, total),
+      done: () => {
+        finish();
+        listener.done({ ms: this.now() - startedAt, counts: [...counts] });
+      },
+      error: (message) => {
+        finish();
+        listener.error(message);
+      },
+    });
+  }
+
+  /** Cancels the statistics render in flight (its tiles are dropped; its listener gets "cancelled"). */
+  cancelStats(): void {
+    this.statsLane.cancel();
+    const l = this.statsListener;
+    this.statsListener = null;
+    l?.error("cancelled");
+  }
+
+  /**
    * Cancels the render in flight (nothing more is painted from it) and abandons the traces and info
    * requests in flight (they reject with "cancelled"). What is still running after the grace period
    * has its worker replaced, so the next scene or frame does not wait for it.
    */
   cancel(): void {
     this.lane.cancel();
+    this.cancelStats();
     this.workers.abandonRequests("cancelled");
   }
 

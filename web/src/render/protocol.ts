@@ -26,6 +26,15 @@ export type ToWorker =
       camera: string | null;
       tile: Tile;
     }
+  /** Whole-image views: the tile's per-pixel statistics (stats_tile), sent back as "stats-tile". */
+  | {
+      type: "stats-tile";
+      generation: number;
+      sceneId: number;
+      options: string;
+      camera: string | null;
+      tile: Tile;
+    }
   /** Speed vs error: the whole image at `camera` (JSON), rendered `runs` times ("sweep-render"). */
   | {
       type: "sweep-render";
@@ -56,6 +65,19 @@ export type FromWorker =
   /** `rgba`: w*h*4 bytes, magenta where the pixel's tree has a self-intersection; `count` such pixels. */
   | { type: "mask-tile"; generation: number; tile: Tile; rgba: ArrayBuffer; count: number; ms: number }
   | { type: "mask-error"; generation: number; tile: Tile; error: string }
+  /**
+   * `words`: a Uint32Array's buffer, STATS_WORDS words per pixel of the tile (views/stats.ts: the
+   * core's statistics, then the pixel's RGBA8); `counts` its rays by kind.
+   */
+  | {
+      type: "stats-tile";
+      generation: number;
+      tile: Tile;
+      words: ArrayBuffer;
+      counts: [number, number, number, number];
+      ms: number;
+    }
+  | { type: "stats-error"; generation: number; tile: Tile; error: string }
   /** The last run's RGBA8 pixels, its ray counts, and every run's time in ms. */
   | {
       type: "sweep-render";
@@ -84,6 +106,8 @@ export function failureFor(msg: ToWorker, error: string): FromWorker {
       return { type: "tile-error", generation: msg.generation, tile: msg.tile, error };
     case "mask-tile":
       return { type: "mask-error", generation: msg.generation, tile: msg.tile, error };
+    case "stats-tile":
+      return { type: "stats-error", generation: msg.generation, tile: msg.tile, error };
     case "trace":
     case "info":
     case "sweep-render":

@@ -129,6 +129,20 @@ function answer(msg: ToWorker): void {
       );
       return;
     }
+    case "stats-tile": {
+      // Whole-image views (views/): every pixel's statistics and its colour, from the same get_color.
+      const t = tracerFor(msg.sceneId, msg.options, msg.camera);
+      const start = performance.now();
+      const { x, y, w, h } = msg.tile;
+      const words = t.stats_tile(x, y, w, h);
+      const counts = counts4(t.last_counts());
+      const ms = performance.now() - start;
+      const buffer = words.buffer as ArrayBuffer;
+      send({ type: "stats-tile", generation: msg.generation, tile: msg.tile, words: buffer, counts, ms }, [
+        buffer,
+      ]);
+      return;
+    }
     case "sweep-render": {
       // Speed vs error (labs/sweepRunner.ts): one setting, the whole (reduced) image, timed.
       const t = tracerFor(msg.sceneId, msg.options, msg.camera);

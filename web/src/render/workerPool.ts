@@ -18,15 +18,16 @@
 import type { FromWorker, ToWorker, WorkerLike } from "./protocol";
 import { type Tile, TileScheduler } from "./tiles";
 
-/** The tile messages a lane posts: an image tile, or an epsilon-lab mask tile. */
-export type TileKind = "tile" | "mask-tile";
+/** The tile messages a lane posts: an image tile, an epsilon-lab mask tile, a statistics tile. */
+export type TileKind = "tile" | "mask-tile" | "stats-tile";
 interface TileReplies {
   tile: Extract<FromWorker, { type: "tile" }>;
   "mask-tile": Extract<FromWorker, { type: "mask-tile" }>;
+  "stats-tile": Extract<FromWorker, { type: "stats-tile" }>;
 }
 /** A worker's result for a tile message of kind K. */
 export type TileReply<K extends TileKind> = TileReplies[K];
-type TileFailure = Extract<FromWorker, { type: "tile-error" | "mask-error" }>;
+type TileFailure = Extract<FromWorker, { type: "tile-error" | "mask-error" | "stats-error" }>;
 
 /** The request/response messages; each is answered by a reply of the same type or a request-error. */
 export type RequestType = "trace" | "info" | "sweep-render";
@@ -295,7 +296,7 @@ export class TileLane<K extends TileKind> {
         if (this.held(slot) >= level || !this.accepts(slot)) continue;
         const a = this.scheduler.next();
         if (!a) return;
-        // "tile" and "mask-tile" messages have the same fields.
+        // "tile", "mask-tile" and "stats-tile" messages have the same fields.
         const msg = { type: this.kind, generation: a.generation, sceneId, options, camera, tile: a.tile };
         const job: TileEntry = { kind: "tile", lane: this as TileLane<TileKind>, ...a };
         this.host.post(slot, msg as ToWorker, job, this.deadlineMs);
@@ -312,7 +313,7 @@ export class TileLane<K extends TileKind> {
   receive(slot: number, job: TileEntry, msg: TileReply<K> | TileFailure): void {
     const run = this.run;
     if (!run) return;
-    if (msg.type === "tile-error" || msg.type === "mask-error") {
+    if (msg.type === "tile-error" || msg.type === "mask-error" || msg.type === "stats-error") {
       // Any failed tile of this lane ends the current run, even one left from an older run, so that
       // no error is silently dropped.
       this.cancel();
@@ -792,8 +793,15 @@ export class WorkerPool {
       case "tile":
       case "tile-error":
       case "mask-tile":
-      case "mask-error": {
-        const kind: TileKind = msg.type === "tile" || msg.type === "tile-error" ? "tile" : "mask-tile";
+      case "mask-error":
+      case "stats-tile":
+      case "stats-error": {
+        const kind: TileKind =
+          msg.type === "tile" || msg.type === "tile-error"
+            ? "tile"
+            : msg.type === "mask-tile" || msg.type === "mask-error"
+              ? "mask-tile"
+              : "stats-tile";
         const lane = this.lanes.get(kind);
         const p = this.take(
           slot,

@@ -23,6 +23,8 @@ import { renderLessonHtml } from "../../teach/lessonText";
 import { Presenter } from "../../teach/presenter";
 import { Stepper } from "../../teach/stepper";
 import { followTree } from "../../teach/stepperBinding";
+import { StatsService } from "../../views/statsRender";
+import { ViewPanel } from "../../views/viewPanel";
 
 const parsed = parseState(location.search);
 const app = new App({
@@ -105,6 +107,15 @@ new TreePanel(app, {
 });
 followTree(app, stepper);
 new ProblemsPanel(app, $<HTMLDivElement>("scene-errors"));
+
+// The whole-image views: the view switch over the image (maps of the recursion at every pixel).
+const statsService = new StatsService(app.renderPool);
+const viewPanel = new ViewPanel(app, statsService, {
+  imageStack,
+  overlay,
+  tools: imageStack.parentElement?.querySelector<HTMLElement>(".panel-tools") ?? imageStack,
+});
+imageStack.parentElement?.querySelector(".render-status")?.after(viewPanel.root);
 
 const drawOverlays = () => {
   image.drawOverlay();

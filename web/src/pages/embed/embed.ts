@@ -9,6 +9,7 @@ import type { RayTree, SceneInfo } from "../../core/types";
 import { drawTree } from "../../inspect/draw";
 import { drawOptions, type RayFocus } from "../../inspect/overlay";
 import { flatten } from "../../inspect/treeText";
+import { withParams } from "../../labs/labState";
 import { parseState, serializeState, tracerOptions } from "../../lib/urlState";
 import { renderFrame } from "../../render/frame";
 import { RenderPool } from "../../render/pool";
@@ -18,6 +19,8 @@ import { makeTiles } from "../../render/tiles";
 import { loadCatalog } from "../../teach/lessons";
 import { withLessonSettings } from "../../teach/lessonView";
 import { Stepper } from "../../teach/stepper";
+import { showEmbedView } from "../../views/embedView";
+import { parseViewsState, viewsParams } from "../../views/viewState";
 
 const imageCanvas = $<HTMLCanvasElement>("image");
 const overlay = $<HTMLCanvasElement>("overlay");
@@ -28,6 +31,7 @@ const ctx = imageCanvas.getContext("2d") as CanvasRenderingContext2D;
 
 const catalog = loadCatalog();
 const parsed = parseState(location.search);
+const views = parseViewsState(location.search).state;
 const lesson =
   catalog.lessons.find((l) => l.id === parsed.state.lesson) ??
   catalog.lessons.find((l) => l.id === catalog.defaultId) ??
@@ -53,7 +57,7 @@ const tracer = new RenderPool({ size: 1, make: makeWorker });
 const optionsJson = (): string => JSON.stringify(tracerOptions(state));
 
 function writeUrl(): void {
-  const q = serializeState({ ...state, orbit: null });
+  const q = withParams(serializeState({ ...state, orbit: null }), viewsParams(views));
   history.replaceState(null, "", `${location.pathname}${q}`);
   openFull.href = `index.html${q}`;
 }
@@ -211,6 +215,10 @@ async function start(): Promise<void> {
   );
   drawOverlay();
   trace(false);
+  if (views.view !== "colour") {
+    const run = { sceneId: 1, options: optionsJson(), width: cam.width, height: cam.height };
+    showEmbedView(pool, run, views.view, stack, overlay).catch((e: Error) => showError(errorText(e.message)));
+  }
 }
 
 Object.assign(window, {

@@ -1,0 +1,125 @@
+// The whole-image views' part of the URL: view=colour|rays|depth|nodes|stop|shadow|selfhit and
+// ab=OPTION:VALUE (the A/B comparison's second setting: ab=max_depth:2, ab=offset:fixed,
+// ab=min_contribution:0.05, ab=epsilon:1e-7, ab=shadows:off, …) with abmode=side|swipe|diff. Kept
+// apart from lib/urlState.ts and appended to its query like the labs' state. Pure
+// (viewState.test.ts).
+
+import { type OffsetMethod, TERM_NAMES, type TermName, type TracerOptions } from "../core/types";
+import { VIEWS, type ViewName } from "./stats";
+
+/** B's one setting that differs from A. */
+export type AbSetting =
+  | { option: "max_depth"; value: number }
+  | { option: "min_contribution" | "epsilon"; value: number }
+  | { option: "offset"; value: OffsetMethod }
+  | { option: TermName; value: boolean };
+
+export const AB_MODES = ["side", "swipe", "diff"] as const;
+export type AbMode = (typeof AB_MODES)[number];
+
+export interface ViewsState {
+  view: ViewName;
+  ab: AbSetting | null;
+  abMode: AbMode;
+}
+
+export const emptyViewsState = (): ViewsState => ({ view: "colour", ab: null, abMode: "side" });
+
+const OFFSETS: readonly OffsetMethod[] = ["robust", "fixed", "none"];
+
+/** Parses `OPTION:VALUE`; null with the reason when it is not a setting B can take. */
+export function parseAb(text: string): { ab: AbSetting | null; problem: string | null } {
+  const at = text.indexOf(":");
+  const option = at < 0 ? text : text.slice(0, at);
+  const value = at < 0 ? "" : text.slice(at + 1);
+  const number = value.trim() === "" ? Number.NaN : Number(value);
+  const fail = (why: string) => ({ ab: null, problem: `ab=${text}: ${why}` });
+  if (option === "max_depth") {
+    if (Number.isInteger(number) && number >= 0 && number <= 64)
+      return { ab: { option, value: number }, problem: null };
+    return fail("max_depth must be a whole number from 0 to 64");
+  }
+  if (option === "min_contribution") {
+    if (number >= 0 && number <= 1) return { ab: { option, value: number }, problem: null };
+    return fail("min_contribution must be a number from 0 to 1");
+  }
+  if (option === "epsilon") {
+    if (number >= 0 && number <= 1e6) return { ab: { option, value: number }, problem: null };
+    return fail("epsilon must be a number from 0 to 1e6");
+  }
+  if (option === "offset") {
+    if ((OFFSETS as readonly string[]).includes(value))
+      return { ab: { option, value: value as OffsetMethod }, problem: null };
+    return fail(`offset must be one of ${OFFSETS.join(", ")}`);
+  }
+  if ((TERM_NAMES as readonly string[]).includes(option)) {
+    if (value === "on" || value === "off")
+      return { ab: { option: option as TermName, value: value === "on" }, problem: null };
+    return fail(`${option} must be on or off`);
+  }
+  return fail(
+    `expected OPTION:VALUE with OPTION one of max_depth, min_contribution, epsilon, offset, ${TERM_NAMES.join(", ")}`,
+  );
+}
+
+/** `OPTION:VALUE` of a setting (parseAb's inverse). */
+export function abText(ab: AbSetting): string {
+  if (typeof ab.value === "boolean") return `${ab.option}:${ab.value ? "on" : "off"}`;
+  return `${ab.option}:${String(ab.value)}`;
+}
+
+export function parseViewsState(search: string): { state: ViewsState; problems: string[] } {
+  const q = new URLSearchParams(search.startsWith("?") ? search.slice(1) : search);
+  const state = emptyViewsState();
+  const problems: string[] = [];
+  const view = q.get("view");
+  if (view !== null) {
+    if ((VIEWS as readonly string[]).includes(view)) state.view = view as ViewName;
+    else problems.push(`view=${view}: expected one of ${VIEWS.join(", ")}`);
+  }
+  const ab = q.get("ab");
+  if (ab !== null && ab !== "") {
+    const r = parseAb(ab);
+    state.ab = r.ab;
+    if (r.problem) problems.push(r.problem);
+  }
+  const mode = q.get("abmode");
+  if (mode !== null) {
+    if ((AB_MODES as readonly string[]).includes(mode)) state.abMode = mode as AbMode;
+    else problems.push(`abmode=${mode}: expected one of ${AB_MODES.join(", ")}`);
+  }
+  return { state, problems };
+}
+
+/** The views' parameters, for appending to the view's query (defaults are left out). */
+export function viewsParams(s: ViewsState): [string, string][] {
+  const out: [string, string][] = [];
+  if (s.view !== "colour") out.push(["view", s.view]);
+  if (s.ab) {
+    out.push(["ab", abText(s.ab)]);
+    if (s.abMode !== "side") out.push(["abmode", s.abMode]);
+  }
+  return out;
+}
+
+/** B's options: A's with the one setting changed. */
+export function optionsB(a: TracerOptions, ab: AbSetting): TracerOptions {
+  const b: TracerOptions = { ...a, terms: { ...(a.terms ?? {}) } };
+  switch (ab.option) {
+    case "max_depth":
+      b.max_depth = ab.value;
+      break;
+    case "min_contribution":
+      b.min_contribution = ab.value;
+      break;
+    case "epsilon":
+      b.epsilon = ab.value;
+      break;
+    case "offset":
+      b.offset = ab.value;
+      break;
+    default:
+      b.terms = { ...b.terms, [ab.option]: ab.value };
+  }
+  return b;
+}
