@@ -136,3 +136,35 @@ test("embed mode shows a view with its legend", async ({ page }) => {
   await expect(page.getByTestId("view-layer")).toBeVisible();
   expect(page.url()).toContain("view=rays");
 });
+
+test("the tree shows each ray's contribution, sorts by it and hides rays below a share", async ({ page }) => {
+  await page.goto("./?lesson=total-internal-reflection");
+  await waitRendered(page);
+  await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-tree-state", "ready");
+  const nodes = page.locator("[data-testid=ray-tree] [data-testid=ray-node]");
+  const shares = await nodes.evaluateAll((els) => els.map((e) => e.getAttribute("data-contribution")));
+  expect(shares.length).toBeGreaterThan(3);
+  expect(shares.every((s) => s !== null && Number(s) >= 0)).toBe(true);
+  expect(Number(shares[0])).toBeCloseTo(1, 9);
+  // Sorting: each node's children in decreasing contribution.
+  await page.getByTestId("tree-sort-contribution").check();
+  const sorted = await page.locator("[data-testid=ray-tree] ul[role=group]").evaluateAll((uls) =>
+    uls.every((ul) => {
+      const v = [...ul.children].map((li) => Number(li.getAttribute("data-contribution")));
+      return v.every((x, i) => i === 0 || (v[i - 1] ?? 0) >= x);
+    }),
+  );
+  expect(sorted).toBe(true);
+  // Hiding below 10 %: exactly the rays whose subtree stays below it are hidden.
+  await page.getByTestId("tree-hide-below").fill("10");
+  const hidden = await nodes.evaluateAll((els) =>
+    els.map((e) => {
+      const sub = [e, ...e.querySelectorAll("[data-testid=ray-node]")].map((x) =>
+        Number(x.getAttribute("data-contribution")),
+      );
+      return [(e as HTMLElement).hidden, e.getAttribute("data-node-id") !== "0" && Math.max(...sub) < 0.1];
+    }),
+  );
+  expect(hidden.some(([h]) => h)).toBe(true);
+  for (const [h, want] of hidden) expect(h).toBe(want);
+});

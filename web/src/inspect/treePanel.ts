@@ -3,6 +3,8 @@
 // focusing a row highlights that ray in both views; a ray highlighted in a view is revealed here.
 
 import type { RayNode, RayTree, Vec3 } from "../core/types";
+import { contributions, percentText } from "./contribution";
+import "./contribution.css";
 import type { InspectHost, InspectState } from "./host";
 import { showRayDetails, termsLine } from "./rayDetails";
 import {
@@ -75,10 +77,40 @@ export function treeHeader(t: RayTree, flat: readonly FlatNode[]): string {
 }
 
 export class TreePanel {
+  /** Each node's fraction of the pixel's colour (largest channel), by node id. */
+  private contribution = new Map<string, number>();
+  private readonly sortBox: HTMLInputElement;
+  private readonly hideBelow: HTMLInputElement;
+
   constructor(
     private readonly app: InspectHost,
     private readonly e: TreePanelElements,
   ) {
+    // Contribution: sort each node's children by their share of the pixel's colour, and hide the
+    // rays below a share, so the few rays that matter stand out of 40.
+    this.sortBox = document.createElement("input");
+    this.sortBox.type = "checkbox";
+    this.sortBox.dataset.testid = "tree-sort-contribution";
+    this.hideBelow = document.createElement("input");
+    this.hideBelow.type = "number";
+    this.hideBelow.min = "0";
+    this.hideBelow.max = "100";
+    this.hideBelow.step = "any";
+    this.hideBelow.value = "0";
+    this.hideBelow.dataset.testid = "tree-hide-below";
+    const sortLabel = document.createElement("label");
+    sortLabel.append(this.sortBox, " sort by contribution");
+    const hideLabel = document.createElement("label");
+    hideLabel.append("hide rays below ", this.hideBelow, " % of the pixel");
+    const tools = document.createElement("div");
+    tools.className = "tree-tools";
+    tools.title =
+      "contribution: a ray's weight × its colour as a share of the pixel's colour (largest channel); a shadow ray: the light it lets through";
+    tools.append(sortLabel, hideLabel);
+    e.tree.before(tools);
+    this.sortBox.addEventListener("change", () => this.arrange());
+    this.hideBelow.addEventListener("input", () => this.arrange());
+
     const s = app.store;
     s.watch(
       (st) => st.tree,
@@ -126,6 +158,7 @@ export class TreePanel {
     this.showStatus(st);
     const t = st.tree;
     if (!t) return;
+    this.contribution = contributions(st.flat);
     const byParent = new Map<string, FlatNode[]>();
     for (const f of st.flat) {
       if (f.parentId === null) continue;
@@ -144,7 +177,32 @@ export class TreePanel {
       treeEl.dataset.traceMs = String(st.treeTrace.ms);
     }
     treeEl.dataset.pixel = `${t.pixel[0]},${t.pixel[1]}`;
+    this.arrange();
     this.details("0");
+  }
+
+  /** Applies "sort by contribution" and "hide rays below x %" to the built tree. */
+  private arrange(): void {
+    const sort = this.sortBox.checked;
+    const below = Math.max(0, Number(this.hideBelow.value) || 0) / 100;
+    const share = (li: Element) => Number((li as HTMLElement).dataset.contribution ?? 0);
+    const index = (li: Element) => Number((li as HTMLElement).dataset.nodeId?.split(".").pop() ?? 0);
+    for (const ul of this.e.tree.querySelectorAll<HTMLUListElement>("ul[role=group]")) {
+      const items = [...ul.children];
+      items.sort((a, b) => (sort ? share(b) - share(a) || index(a) - index(b) : index(a) - index(b)));
+      ul.append(...items);
+    }
+    // A ray is hidden when it and every ray below it contribute less than the threshold.
+    const largest = (li: HTMLElement): number => {
+      let m = share(li);
+      for (const c of li.querySelectorAll<HTMLElement>(":scope > ul > li")) m = Math.max(m, largest(c));
+      li.hidden = li.dataset.nodeId !== "0" && below > 0 && m < below;
+      return m;
+    };
+    const root = this.e.tree.querySelector<HTMLElement>(":scope > li");
+    if (root) largest(root);
+    this.e.tree.dataset.sort = sort ? "contribution" : "tree";
+    this.e.tree.dataset.hideBelow = String(below);
   }
 
   private item(t: RayTree, f: FlatNode, byParent: Map<string, FlatNode[]>): HTMLLIElement {
@@ -161,6 +219,8 @@ export class TreePanel {
     if (n.hit?.self_hit) li.dataset.selfHit = "true";
     if (n.pruned) li.dataset.pruned = n.pruned;
     if (n.kind === "shadow") li.dataset.blocked = String(!!n.blocked);
+    const share = this.contribution.get(f.id) ?? 0;
+    li.dataset.contribution = String(share);
     li.setAttribute("aria-level", String(f.level));
     li.setAttribute("aria-setsize", String(f.siblings));
     li.setAttribute("aria-posinset", String(f.index + 1));
@@ -186,7 +246,12 @@ export class TreePanel {
     const badge = document.createElement("span");
     badge.className = n.pruned ? "badge pruned" : `badge kind-${n.kind}`;
     badge.textContent = n.kind;
-    main.append(badge, swatch(n.color), document.createTextNode(text));
+    const contrib = document.createElement("span");
+    contrib.className = "contrib";
+    contrib.textContent = percentText(share);
+    contrib.title =
+      "this ray's share of the pixel's colour: weight × colour ÷ the pixel's colour, largest channel";
+    main.append(badge, swatch(n.color), document.createTextNode(text), contrib);
     if (n.hit?.self_hit) {
       const tag = document.createElement("span");
       tag.className = "badge self-hit";

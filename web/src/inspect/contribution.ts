@@ -8,7 +8,7 @@
 // or pruned one contributes 0. A pruned ray contributes 0 (its colour is zero).
 
 import type { RayNode, Vec3 } from "../core/types";
-import type { FlatNode } from "../inspect/treeText";
+import type { FlatNode } from "./treeText";
 
 /** The node's contribution per channel (weight × colour, or for a shadow ray what it lets through). */
 export function contributionRgb(node: RayNode, parent: RayNode | null): Vec3 {
