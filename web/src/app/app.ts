@@ -194,7 +194,7 @@ export class App implements InspectHost, TeachHost, ViewsHost {
     let q = withParams(
       withParams(serializeState(this.view), labParams(this.labState)),
       viewsParams(this.state.views),
-    );
+    ).replace(/%3A/g, ":"); // ab=max_depth:2 reads as written (a colon is allowed in a query)
     // ?simd=0|1 (which wasm build the workers run) is not view state, but a link keeps it.
     if (this.simdPref !== "auto") q += `${q ? "&" : "?"}simd=${this.simdPref === "simd" ? 1 : 0}`;
     history.replaceState(null, "", `${location.pathname}${q}${location.hash}`);

@@ -3,6 +3,7 @@
 
 import { el } from "../lib/dom";
 import type { RenderPool } from "../render/pool";
+import { compareImages, differenceRgba } from "./abDiff";
 import { css, STOP_CLASSES, STOP_COLOURS, STOP_LABELS, viridisGradient } from "./colourScale";
 import { MAP_INFO, type MapName } from "./stats";
 import { renderStats } from "./statsRender";
@@ -53,4 +54,47 @@ export async function showEmbedView(
     el("span", {}, `${MAP_INFO[view].label}: `),
     el("span", { class: "view-range" }, String(h.min), bar, String(h.max)),
   );
+}
+
+/**
+ * The A/B difference in embed mode (embed.html?…&ab=max_depth:1): the difference view over the
+ * image (magenta where A and B differ by more than one level) and the count, as in the app.
+ */
+export async function showEmbedAb(
+  pool: RenderPool,
+  runA: { sceneId: number; options: string; width: number; height: number },
+  optionsB: string,
+  label: string,
+  stack: HTMLElement,
+  overlay: HTMLCanvasElement,
+): Promise<void> {
+  const layer = el("canvas", {
+    class: "view-layer embed-view-layer",
+    "data-testid": "ab-image-diff",
+    "aria-hidden": "true",
+  });
+  const count = el("output", { "data-testid": "ab-diff-count" });
+  const line = el(
+    "div",
+    { class: "view-legend embed-view-legend" },
+    "A/B ",
+    label,
+    ": ",
+    count,
+    " pixels differ",
+  );
+  stack.insertBefore(layer, overlay);
+  stack.after(line);
+  const a = await renderStats(pool, runA);
+  const b = await renderStats(pool, { ...runA, options: optionsB });
+  const ra = a.imageRgba();
+  const rb = b.imageRgba();
+  layer.width = a.width;
+  layer.height = a.height;
+  layer
+    .getContext("2d")
+    ?.putImageData(new ImageData(differenceRgba(ra, rb, a.pixels), a.width, a.height), 0, 0);
+  const d = compareImages(ra, rb, a.pixels);
+  count.textContent = String(d.count);
+  count.dataset.largest = String(d.largest);
 }

@@ -23,6 +23,7 @@ import { renderLessonHtml } from "../../teach/lessonText";
 import { Presenter } from "../../teach/presenter";
 import { Stepper } from "../../teach/stepper";
 import { followTree } from "../../teach/stepperBinding";
+import { AbPanel } from "../../views/abPanel";
 import { StatsService } from "../../views/statsRender";
 import { ViewPanel } from "../../views/viewPanel";
 
@@ -116,6 +117,9 @@ const viewPanel = new ViewPanel(app, statsService, {
   tools: imageStack.parentElement?.querySelector<HTMLElement>(".panel-tools") ?? imageStack,
 });
 imageStack.parentElement?.querySelector(".render-status")?.after(viewPanel.root);
+// The A/B comparison of two settings, down to the differing rays of the selected pixel.
+const abPanel = new AbPanel(app, statsService, treeEl);
+viewPanel.root.after(abPanel.root);
 
 const drawOverlays = () => {
   image.drawOverlay();

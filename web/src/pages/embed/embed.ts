@@ -19,8 +19,8 @@ import { makeTiles } from "../../render/tiles";
 import { loadCatalog } from "../../teach/lessons";
 import { withLessonSettings } from "../../teach/lessonView";
 import { Stepper } from "../../teach/stepper";
-import { showEmbedView } from "../../views/embedView";
-import { parseViewsState, viewsParams } from "../../views/viewState";
+import { showEmbedAb, showEmbedView } from "../../views/embedView";
+import { abText, optionsB, parseViewsState, viewsParams } from "../../views/viewState";
 
 const imageCanvas = $<HTMLCanvasElement>("image");
 const overlay = $<HTMLCanvasElement>("overlay");
@@ -57,7 +57,7 @@ const tracer = new RenderPool({ size: 1, make: makeWorker });
 const optionsJson = (): string => JSON.stringify(tracerOptions(state));
 
 function writeUrl(): void {
-  const q = withParams(serializeState({ ...state, orbit: null }), viewsParams(views));
+  const q = withParams(serializeState({ ...state, orbit: null }), viewsParams(views)).replace(/%3A/g, ":");
   history.replaceState(null, "", `${location.pathname}${q}`);
   openFull.href = `index.html${q}`;
 }
@@ -215,8 +215,15 @@ async function start(): Promise<void> {
   );
   drawOverlay();
   trace(false);
-  if (views.view !== "colour") {
-    const run = { sceneId: 1, options: optionsJson(), width: cam.width, height: cam.height };
+  // A whole-image view, or the A/B difference (ab= wins: both draw over the image).
+  const run = { sceneId: 1, options: optionsJson(), width: cam.width, height: cam.height };
+  const ab = views.ab;
+  if (ab) {
+    const b = JSON.stringify(optionsB(tracerOptions(state), ab));
+    showEmbedAb(pool, run, b, abText(ab), stack, overlay).catch((e: Error) =>
+      showError(errorText(e.message)),
+    );
+  } else if (views.view !== "colour") {
     showEmbedView(pool, run, views.view, stack, overlay).catch((e: Error) => showError(errorText(e.message)));
   }
 }
