@@ -168,3 +168,26 @@ test("the tree shows each ray's contribution, sorts by it and hides rays below a
   expect(hidden.some(([h]) => h)).toBe(true);
   for (const [h, want] of hidden) expect(h).toBe(want);
 });
+
+test("the lessons' links to the views open them", async ({ page }) => {
+  test.setTimeout(240_000);
+  const links: string[] = [];
+  for (const id of ["stopping", "optimizations", "epsilon", "transmission", "total-internal-reflection"]) {
+    const md = readFileSync(`${repo}/lessons/${id}/lesson.md`, "utf8");
+    for (const m of md.matchAll(/\]\((\?lesson=[^)\s]+)\)/g)) if (m[1]) links.push(m[1]);
+  }
+  expect(links.length).toBeGreaterThanOrEqual(10);
+  for (const link of links) {
+    await page.goto(`./${link}`);
+    await waitRendered(page);
+    const q = new URLSearchParams(link.slice(1));
+    const view = q.get("view");
+    if (view && view !== "colour") await waitView(page, view);
+    if (q.get("ab")) {
+      await expect(page.getByTestId("ab-panel"), link).toHaveAttribute("data-state", "done", {
+        timeout: 60_000,
+      });
+      await expect(page.getByTestId("ab-diff-count")).toHaveText(/^\d+$/);
+    }
+  }
+});
