@@ -116,10 +116,11 @@ const viewPanel = new ViewPanel(app, statsService, {
   overlay,
   tools: imageStack.parentElement?.querySelector<HTMLElement>(".panel-tools") ?? imageStack,
 });
-imageStack.parentElement?.querySelector(".render-status")?.after(viewPanel.root);
 // The A/B comparison of two settings, down to the differing rays of the selected pixel.
 const abPanel = new AbPanel(app, statsService, treeEl);
-viewPanel.root.after(abPanel.root);
+// Both under the image's figures (the rays by kind and the timing line come first).
+const imageFigures = imageStack.parentElement?.querySelector(".render-timing") ?? imageStack;
+imageFigures.after(viewPanel.root, abPanel.root);
 
 const drawOverlays = () => {
   image.drawOverlay();
