@@ -25,6 +25,14 @@ for (const shot of SHOTS) {
     await expect(page.getByTestId("views-panel")).toHaveAttribute("data-state", "done", { timeout: 60_000 });
     if (q.get("ab")) await expect(page.getByTestId("ab-panel")).toHaveAttribute("data-state", "done");
     await page.getByTestId("overlay-toggle").click();
-    await page.locator(".image-panel").screenshot({ path: `${repo}/docs/views/${shot.file}.png` });
+    // The image with its map, down to the legend, histogram and totals (or the A/B panel).
+    const top = await page.locator(".image-panel").boundingBox();
+    const bottom = await page.getByTestId(q.get("ab") ? "ab-panel" : "views-panel").boundingBox();
+    if (!top || !bottom) throw new Error("no panel box");
+    await page.screenshot({
+      path: `${repo}/docs/views/${shot.file}.png`,
+      fullPage: true,
+      clip: { x: top.x, y: top.y, width: top.width, height: bottom.y + bottom.height - top.y + 4 },
+    });
   });
 }

@@ -49,6 +49,8 @@ async function waitView(page: import("@playwright/test").Page, view: string): Pr
 test("each view renders for a lesson; its legend's range and its pixels equal the CLI's --aov output", async ({
   page,
 }) => {
+  // Six maps, each with a CLI render and a statistics render in the page.
+  test.setTimeout(300_000);
   await page.goto(`./?lesson=${LESSON}`);
   await waitRendered(page);
   const select = page.getByTestId("view-select");

@@ -1,13 +1,22 @@
 // The "copy embed code" snippet: an <iframe> of embed.html showing this view (lesson, pixel, step and
 // tracer settings), sized to the image.
+import { withParams } from "../labs/labState";
 import { serializeState, type UrlState } from "../lib/urlState";
 
 const escapeAttr = (s: string) =>
   s.replace(/&/g, "&amp;").replace(/"/g, "&quot;").replace(/</g, "&lt;").replace(/>/g, "&gt;");
 
-/** The embed page's URL for a state, next to the page at `pageHref`. */
+/** The embed page's URL for a state, next to the page at `pageHref` (whose view=, ab= it keeps). */
 export function embedUrl(pageHref: string, state: UrlState): string {
-  const q = serializeState({ ...state, orbit: null, workers: null, presenter: false });
+  let q = serializeState({ ...state, orbit: null, workers: null, presenter: false });
+  // The whole-image view and the A/B setting of the page's link (views/viewState.ts).
+  const page = new URL(pageHref).searchParams;
+  const views: [string, string][] = [];
+  for (const k of ["view", "ab", "abmode"]) {
+    const v = page.get(k);
+    if (v !== null) views.push([k, v]);
+  }
+  if (views.length) q = withParams(q, views).replace(/%3A/g, ":");
   return new URL(`embed.html${q}`, pageHref).href;
 }
 
