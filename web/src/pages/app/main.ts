@@ -28,6 +28,9 @@ import { packLoading, showPackReport } from "../../teach/packReport";
 import { Presenter } from "../../teach/presenter";
 import { Stepper } from "../../teach/stepper";
 import { followTree } from "../../teach/stepperBinding";
+import { AbPanel } from "../../views/abPanel";
+import { StatsService } from "../../views/statsRender";
+import { ViewPanel } from "../../views/viewPanel";
 
 const parsed = parseState(location.search);
 const app = new App({
@@ -138,6 +141,19 @@ new TreePanel(app, {
 });
 followTree(app, stepper);
 new ProblemsPanel(app, $<HTMLDivElement>("scene-errors"));
+
+// The whole-image views: the view switch over the image (maps of the recursion at every pixel).
+const statsService = new StatsService(app.renderPool);
+const viewPanel = new ViewPanel(app, statsService, {
+  imageStack,
+  overlay,
+  tools: imageStack.parentElement?.querySelector<HTMLElement>(".panel-tools") ?? imageStack,
+});
+// The A/B comparison of two settings, down to the differing rays of the selected pixel.
+const abPanel = new AbPanel(app, statsService, treeEl);
+// Both under the image's figures (the rays by kind and the timing line come first).
+const imageFigures = imageStack.parentElement?.querySelector(".render-timing") ?? imageStack;
+imageFigures.after(viewPanel.root, abPanel.root);
 
 const drawOverlays = () => {
   image.drawOverlay();

@@ -9,6 +9,7 @@ import type { RayTree, SceneInfo } from "../../core/types";
 import { drawTree } from "../../inspect/draw";
 import { drawOptions, type RayFocus } from "../../inspect/overlay";
 import { flatten } from "../../inspect/treeText";
+import { withParams } from "../../labs/labState";
 import { parseState, serializeState, tracerOptions } from "../../lib/urlState";
 import { renderFrame } from "../../render/frame";
 import { RenderPool } from "../../render/pool";
@@ -20,6 +21,8 @@ import { withLessonSettings } from "../../teach/lessonView";
 import { packParam, withPackParam } from "../../teach/pack";
 import { openPack } from "../../teach/packCheck";
 import { Stepper } from "../../teach/stepper";
+import { showEmbedAb, showEmbedView } from "../../views/embedView";
+import { abText, optionsB, parseViewsState, viewsParams } from "../../views/viewState";
 
 const imageCanvas = $<HTMLCanvasElement>("image");
 const overlay = $<HTMLCanvasElement>("overlay");
@@ -46,6 +49,7 @@ if (packUrl)
       }),
   });
 const parsed = parseState(location.search);
+const views = parseViewsState(location.search).state;
 const lesson =
   catalog.lessons.find((l) => l.id === parsed.state.lesson) ??
   catalog.lessons.find((l) => l.id === catalog.defaultId) ??
@@ -71,7 +75,10 @@ const tracer = new RenderPool({ size: 1, make: makeWorker });
 const optionsJson = (): string => JSON.stringify(tracerOptions(state));
 
 function writeUrl(): void {
-  const q = withPackParam(serializeState({ ...state, orbit: null }), packUrl);
+  const q = withPackParam(
+    withParams(serializeState({ ...state, orbit: null }), viewsParams(views)).replace(/%3A/g, ":"),
+    packUrl,
+  );
   history.replaceState(null, "", `${location.pathname}${q}`);
   openFull.href = `index.html${q}`;
 }
@@ -231,6 +238,17 @@ async function start(): Promise<void> {
   );
   drawOverlay();
   trace(false);
+  // A whole-image view, or the A/B difference (ab= wins: both draw over the image).
+  const run = { sceneId: 1, options: optionsJson(), width: cam.width, height: cam.height };
+  const ab = views.ab;
+  if (ab) {
+    const b = JSON.stringify(optionsB(tracerOptions(state), ab));
+    showEmbedAb(pool, run, b, abText(ab), stack, overlay).catch((e: Error) =>
+      showError(errorText(e.message)),
+    );
+  } else if (views.view !== "colour") {
+    showEmbedView(pool, run, views.view, stack, overlay).catch((e: Error) => showError(errorText(e.message)));
+  }
 }
 
 Object.assign(window, {
