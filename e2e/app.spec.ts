@@ -1,5 +1,15 @@
 import { expect, test, treeNodes, waitRendered, waitTree } from "./fixtures";
-import { clickPixel, decodeDataUrl, glassSpherePixel, renderWithCli, repo, sceneInfo } from "./helpers";
+import {
+  clickPixel,
+  decodeDataUrl,
+  glassSpherePixel,
+  openSceneEditor,
+  renderWithCli,
+  repo,
+  sceneInfo,
+  sceneText,
+  setSceneText,
+} from "./helpers";
 
 const DEFAULT_LESSON = "classroom";
 
@@ -186,11 +196,10 @@ test("a link with pixel= reopens the same tree and settings", async ({ page, con
 test("an invalid scene shows its errors in the page", async ({ page }) => {
   await page.goto("./");
   await waitRendered(page);
-  await page.getByText("Scene JSON").click();
-  const box = page.getByTestId("scene-text");
-  const scene = JSON.parse(await box.inputValue());
+  await openSceneEditor(page);
+  const scene = JSON.parse(await sceneText(page));
   scene.objects[0].radius = -1;
-  await box.fill(JSON.stringify(scene, null, 2));
+  await setSceneText(page, JSON.stringify(scene, null, 2));
   await page.getByTestId("scene-apply").click();
   const errors = page.getByTestId("scene-errors");
   await expect(errors).toBeVisible();
@@ -200,7 +209,7 @@ test("an invalid scene shows its errors in the page", async ({ page }) => {
   await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "done");
 
   // a JSON syntax error shows where it is
-  await box.fill('{ "camera": { "eye": [0, 0, 5], }');
+  await setSceneText(page, '{ "camera": { "eye": [0, 0, 5], }');
   await page.getByTestId("scene-apply").click();
   await expect(errors).toContainText("line");
   await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "done");

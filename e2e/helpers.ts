@@ -83,3 +83,36 @@ export async function clickPixel(page: Page, x: number, y: number): Promise<void
     box.y + ((y + 0.5) * box.height) / size[1],
   );
 }
+
+// ---------------------------------------------------------------------------------------------- scene editor
+// The scene editor is CodeMirror (web/src/edit/codeEditor.ts), loaded when "Scene JSON" is opened. It
+// draws only the lines in view, so the whole text is read through the page's hook, and text is put
+// in by typing (a real input event: select all, insert), as a user pastes.
+
+/** The editor's editable element. */
+export const sceneEditorContent = (page: Page) => page.locator("[data-testid=scene-editor] .cm-content");
+
+/** Opens the "Scene JSON" box (if closed) and waits for the code editor. */
+export async function openSceneEditor(page: Page): Promise<void> {
+  const box = page.locator("#scene-box");
+  if (!(await box.evaluate((d: HTMLDetailsElement) => d.open))) await page.getByText("Scene JSON").click();
+  await page.locator("[data-testid=scene-editor][data-state=ready]").waitFor({ timeout: 30_000 });
+  await sceneEditorContent(page).waitFor();
+}
+
+/** The editor's whole text. */
+export function sceneText(page: Page): Promise<string> {
+  return page.evaluate(() =>
+    (window as unknown as { rayTreeLab: { editorText(): string } }).rayTreeLab.editorText(),
+  );
+}
+
+/** Replaces the editor's text as a user would (select all, then the new text as one input). */
+export async function setSceneText(page: Page, text: string): Promise<void> {
+  await openSceneEditor(page);
+  const content = sceneEditorContent(page);
+  await content.click();
+  await page.keyboard.press("ControlOrMeta+a");
+  if (text === "") await page.keyboard.press("Delete");
+  else await page.keyboard.insertText(text);
+}

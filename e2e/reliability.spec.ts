@@ -1,6 +1,7 @@
 // The page survives what the tracer cannot: a scene whose every pixel runs for ever, and then
 // another scene in the same tab, without a reload.
 import { expect, test, waitRendered } from "./fixtures";
+import { openSceneEditor, sceneEditorContent, sceneText, setSceneText } from "./helpers";
 
 /**
  * A closed mirror box around a sphere that both reflects and transmits everything (specular 1,
@@ -27,8 +28,7 @@ test("a runaway scene does not stop the tab: the default lesson renders right af
   await page.goto("./?lesson=five-terms");
   await waitRendered(page);
   const image = page.getByTestId("image");
-  await page.getByText("Scene JSON").click();
-  await page.getByTestId("scene-text").fill(JSON.stringify(RUNAWAY_SCENE, null, 2));
+  await setSceneText(page, JSON.stringify(RUNAWAY_SCENE, null, 2));
   await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
   await expect(page.getByTestId("lesson-title")).toContainText("edited scene");
   await expect(image).toHaveAttribute("data-render-state", "rendering");
@@ -59,16 +59,15 @@ test("the editor checks the scene in a worker and refuses files over its limits 
 }) => {
   await page.goto("./?lesson=five-terms");
   await waitRendered(page);
-  await page.getByText("Scene JSON").click();
+  await openSceneEditor(page);
   const status = page.getByTestId("editor-status");
-  const box = page.getByTestId("scene-text");
-  const scene = JSON.parse(await box.inputValue());
+  const scene = JSON.parse(await sceneText(page));
   scene.background = [0.5, 0.1, 0.1];
-  await box.fill(JSON.stringify(scene, null, 2));
+  await setSceneText(page, JSON.stringify(scene, null, 2));
   await expect(status).toHaveAttribute("data-state", "valid");
   // validate() ran off the page's thread, in the validation worker.
   expect(page.workers().some((w) => /validateWorker/.test(w.url()))).toBe(true);
-  const before = await box.inputValue();
+  const before = await sceneText(page);
 
   await page.getByTestId("scene-open-file").setInputFiles({
     name: "huge.scene.json",
@@ -79,7 +78,7 @@ test("the editor checks the scene in a worker and refuses files over its limits 
   await expect(page.getByTestId("editor-errors")).toContainText(
     "huge.scene.json is 8 MB; scene files of up to 8 MB can be opened.",
   );
-  await expect(box).toHaveValue(before);
+  expect(await sceneText(page)).toBe(before);
 
   const faces = "f 1 2 3\n".repeat(100_001);
   await page.getByTestId("obj-file").setInputFiles({
@@ -91,7 +90,7 @@ test("the editor checks the scene in a worker and refuses files over its limits 
   await expect(page.getByTestId("editor-errors")).toContainText(
     "dense.obj has more than 100,000 triangles; meshes of up to that many can be imported.",
   );
-  await expect(box).toHaveValue(before);
+  expect(await sceneText(page)).toBe(before);
   await expect(page.getByTestId("image")).toHaveAttribute("data-render-state", "done");
 });
 
@@ -133,8 +132,8 @@ test("every page runs under its Content-Security-Policy without a violation", as
   await expect(page.getByTestId("lesson-body").locator(".katex").first()).toBeVisible();
   await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-tree-state", "ready");
   await expect(page.locator("#inspect-stack")).toHaveAttribute("data-render-state", "done");
-  await page.getByText("Scene JSON").click();
-  await page.getByTestId("scene-text").press("End");
+  await openSceneEditor(page);
+  await sceneEditorContent(page).press("ControlOrMeta+End");
   await page.keyboard.type(" ");
   await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
   // The epsilon lab's workers and its highlight layer.

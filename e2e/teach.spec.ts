@@ -6,7 +6,7 @@ import { join } from "node:path";
 import type { Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import { expect, test, treeNodes, waitRendered, waitTree } from "./fixtures";
-import { repo } from "./helpers";
+import { openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
 
 interface LessonJson {
   title: string;
@@ -271,16 +271,15 @@ test("editor: a bad edit shows its line and keeps the last good render; reload k
   const canvas = page.getByTestId("image");
   const snapshot = () => canvas.evaluate((c: HTMLCanvasElement) => c.toDataURL("image/png"));
   const original = await snapshot();
-  await page.getByText("Scene JSON").click();
-  const box = page.getByTestId("scene-text");
-  const lessonText = await box.inputValue();
+  await openSceneEditor(page);
+  const lessonText = await sceneText(page);
   const lines = lessonText.split("\n");
   const bgLine = lines.findIndex((s) => s.includes('"background"'));
   expect(bgLine).toBeGreaterThanOrEqual(0);
 
   // a syntax error: remove the comma at the end of the background line
   const broken = lines.map((s, i) => (i === bgLine ? s.replace(/,\s*$/, "") : s)).join("\n");
-  await box.fill(broken);
+  await setSceneText(page, broken);
   const errors = page.getByTestId("scene-errors");
   await expect(errors).toHaveAttribute("data-state", "error");
   await expect(errors).toContainText(/line \d+/);
@@ -294,8 +293,8 @@ test("editor: a bad edit shows its line and keeps the last good render; reload k
   // reload: the bad text is still in the editor, the last good image still shows
   await page.reload();
   await waitRendered(page);
-  await page.getByText("Scene JSON").click();
-  await expect(box).toHaveValue(broken);
+  await openSceneEditor(page);
+  await expect.poll(() => sceneText(page)).toBe(broken);
   await expect(errors).toHaveAttribute("data-state", "error");
   expect(await snapshot()).toBe(original);
 
@@ -303,7 +302,7 @@ test("editor: a bad edit shows its line and keeps the last good render; reload k
   const scene = JSON.parse(lessonText) as { background: number[] };
   scene.background = [0.9, 0.2, 0.1];
   const edited = JSON.stringify(scene, null, 2);
-  await box.fill(edited);
+  await setSceneText(page, edited);
   await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
   await expect(errors).not.toHaveAttribute("data-state", "error");
   await expect(page.getByTestId("lesson-title")).toContainText("edited scene");
@@ -311,8 +310,8 @@ test("editor: a bad edit shows its line and keeps the last good render; reload k
   await expect.poll(snapshot).not.toBe(original);
   await page.reload();
   await waitRendered(page);
-  await page.getByText("Scene JSON").click();
-  await expect(box).toHaveValue(edited);
+  await openSceneEditor(page);
+  await expect.poll(() => sceneText(page)).toBe(edited);
   expect(await snapshot()).not.toBe(original);
 
   // an OBJ mesh import (a square, fan-triangulated, negative indices) adds a mesh object
@@ -324,29 +323,29 @@ test("editor: a bad edit shows its line and keeps the last good render; reload k
       "v -0.5 -0.5 1.5\nv 0.5 -0.5 1.5\nv 0.5 0.5 1.5\nv -0.5 0.5 1.5\nvt 0 0\nf -4/1 -3/1 -2/1 -1/1\n",
     ),
   });
-  await expect(box).toHaveValue(/"type": "mesh"/);
-  await expect(box).toHaveValue(/"triangles": \[\s*\[0, 1, 2\],\s*\[0, 2, 3\]\s*\]/);
+  await expect.poll(() => sceneText(page)).toMatch(/"type": "mesh"/);
+  expect(await sceneText(page)).toMatch(/"triangles": \[\s*\[0, 1, 2\],\s*\[0, 2, 3\]\s*\]/);
   await expect(page.getByTestId("editor-status")).toHaveAttribute("data-state", "valid");
   await waitRendered(page);
   // a malformed OBJ is reported with its line, the scene is unchanged
-  const before = await box.inputValue();
+  const before = await sceneText(page);
   await fileInput.setInputFiles({
     name: "bad.obj",
     mimeType: "text/plain",
     buffer: Buffer.from("v 0 0 0\nf 1 2 3\n"),
   });
   await expect(page.getByTestId("editor-errors")).toContainText("OBJ line 2");
-  await expect(box).toHaveValue(before);
+  expect(await sceneText(page)).toBe(before);
 
   // reset: the lesson's scene again, and the edit is forgotten
   await page.getByRole("button", { name: "Reset to the lesson's scene" }).click();
-  await expect(box).toHaveValue(lessonText);
+  await expect.poll(() => sceneText(page)).toBe(lessonText);
   await waitRendered(page);
   await expect.poll(snapshot).toBe(original);
   await expect(errors).not.toHaveAttribute("data-state", "error");
   await page.reload();
   await waitRendered(page);
-  await expect(box).toHaveValue(lessonText);
+  await expect.poll(() => sceneText(page)).toBe(lessonText);
 });
 
 // ---------------------------------------------------------------------------------------------- embed
@@ -562,9 +561,9 @@ test("in-and-out: its broken scene opens from the page, with the core's warnings
   await expect(page.getByTestId("lesson-title")).toContainText("scene-broken.json");
   await expect(broken).toHaveAttribute("aria-pressed", "true");
   await waitRendered(page);
-  await expect(page.getByTestId("scene-text")).toHaveValue(
-    readFileSync(join(repo, "lessons", "in-and-out", "scene-broken.json"), "utf8"),
-  );
+  await expect
+    .poll(() => sceneText(page))
+    .toBe(readFileSync(join(repo, "lessons", "in-and-out", "scene-broken.json"), "utf8"));
   const warnings = page.getByTestId("lesson-scene-warnings");
   await expect(warnings).toContainText("inconsistent winding");
   await expect(warnings).toContainText("open mesh");
@@ -585,9 +584,9 @@ test("in-and-out: its broken scene opens from the page, with the core's warnings
   await scenes.locator('[data-testid=lesson-scene][data-file="scene.json"]').click();
   await expect(page.getByTestId("lesson-title")).toHaveText(l.title);
   await waitRendered(page);
-  await expect(page.getByTestId("scene-text")).toHaveValue(
-    readFileSync(join(repo, "lessons", "in-and-out", "scene.json"), "utf8"),
-  );
+  await expect
+    .poll(() => sceneText(page))
+    .toBe(readFileSync(join(repo, "lessons", "in-and-out", "scene.json"), "utf8"));
 });
 
 test("the rays drawn over the image and the inspection view hide and show again with H", async ({ page }) => {

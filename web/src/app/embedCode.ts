@@ -1,14 +1,16 @@
 // The "copy embed code" snippet: an <iframe> of embed.html showing this view (lesson, pixel, step and
-// tracer settings), sized to the image.
+// tracer settings, and an edited scene in the #scene= fragment), sized to the image.
+import { withSceneFragment } from "../edit/sceneLink";
 import { serializeState, type UrlState } from "../lib/urlState";
 
 const escapeAttr = (s: string) =>
   s.replace(/&/g, "&amp;").replace(/"/g, "&quot;").replace(/</g, "&lt;").replace(/>/g, "&gt;");
 
-/** The embed page's URL for a state, next to the page at `pageHref`. */
-export function embedUrl(pageHref: string, state: UrlState): string {
+/** The embed page's URL for a state, next to the page at `pageHref`; `sceneData`: an edited scene's
+ * #scene= data (edit/sceneLink.ts). */
+export function embedUrl(pageHref: string, state: UrlState, sceneData: string | null = null): string {
   const q = serializeState({ ...state, orbit: null, workers: null, presenter: false });
-  return new URL(`embed.html${q}`, pageHref).href;
+  return withSceneFragment(new URL(`embed.html${q}`, pageHref).href, sceneData);
 }
 
 export function embedSnippet(
@@ -17,8 +19,9 @@ export function embedSnippet(
   width: number,
   height: number,
   title?: string,
+  sceneData: string | null = null,
 ): string {
   // room for the minimal stepper under the image
   const h = Math.round(height + 64);
-  return `<iframe src="${escapeAttr(embedUrl(pageHref, state))}" width="${Math.round(width)}" height="${h}" style="border:0;max-width:100%" loading="lazy" title="${escapeAttr(`Ray Tree Lab: ${title ?? "ray tree"}`)}"></iframe>`;
+  return `<iframe src="${escapeAttr(embedUrl(pageHref, state, sceneData))}" width="${Math.round(width)}" height="${h}" style="border:0;max-width:100%" loading="lazy" title="${escapeAttr(`Ray Tree Lab: ${title ?? "ray tree"}`)}"></iframe>`;
 }

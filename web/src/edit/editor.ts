@@ -1,18 +1,19 @@
-// The scene editor: the "Scene JSON" textarea with a line gutter, validated as you type by the core's
-// validate() (errors marked at their line); a valid scene is applied after a short pause, an invalid
-// one keeps the last good render. Edits persist per lesson in localStorage (the text as typed and the
-// last valid text), so a reload keeps them and a bad edit never loses work. Open/save a scene file,
-// import a Wavefront OBJ mesh (both within the limits of fileLimits.ts, checked before a file is read
-// whole), reset to the lesson's scene. Validation runs off the page's thread (`validate`).
+// The scene editor: the "Scene JSON" code editor (codeEditor.ts: CodeMirror, the core's diagnostics
+// marked at their line and column), validated as you type by the core's validate(); a valid scene is
+// applied after a short pause, an invalid one keeps the last good render. Edits persist per lesson in
+// localStorage (the text as typed and the last valid text), so a reload keeps them and a bad edit
+// never loses work. Open/save a scene file, import a Wavefront OBJ mesh (both within the limits of
+// fileLimits.ts, checked before a file is read whole), reset to the lesson's scene, and show a scene
+// that came with a link (`openShared`) without touching the lesson's stored edit. Validation runs
+// off the page's thread (`validate`).
 import { diagnosticText } from "../core/errors";
 import type { Diagnostic, ValidationResult } from "../core/types";
+import type { CodeEditor, Mark } from "./codeEditor";
 import { MAX_OBJ_TRIANGLES, objFileProblem, sceneFileProblem } from "./fileLimits";
 import { objProblemText, parseObj } from "./obj";
+import "./editor.css";
 
 const KEY = "raytreelab:scene:";
-
-/** Up to this many lines the gutter draws every line number; past it only those in view. */
-const GUTTER_ALL_LINES = 2_000;
 
 /** The lines of `text` (newlines + 1), counted without splitting it. */
 export function lineCount(text: string): number {
@@ -60,9 +61,8 @@ export function saveEdit(storage: Storage | null, lessonId: string, e: StoredEdi
 }
 
 /**
- * Arrays of numbers (a vec3, a triangle) per line in compactJson's output. A textarea's layout
- * costs by the line far more than by the character (Chromium: 5 MB as 150k lines takes ~4 s to lay
- * out, as 9k lines ~0.5 s, and that again on every keystroke), so a mesh's rows share lines.
+ * Arrays of numbers (a vec3, a triangle) per line in compactJson's output, so an imported mesh's
+ * rows share lines: a mesh of 100k triangles is ~9k lines to scroll through and fold, not 150k.
  */
 export const NUMBER_ARRAYS_PER_LINE = 16;
 
@@ -130,8 +130,9 @@ export function addObjMesh(
 }
 
 export interface EditorOptions {
-  textarea: HTMLTextAreaElement;
-  /** Where the extra buttons go (after the textarea's row). */
+  /** The element the code editor fills (`[data-testid=scene-editor]`). */
+  parent: HTMLElement;
+  /** Where the extra buttons go (after the editor's row). */
   container: HTMLElement;
   storage: Storage | null;
   /** The core's validate() of `text` (validateScene.ts runs it in a worker); may reject. */
@@ -143,6 +144,8 @@ export interface EditorOptions {
   lessonId(): string | null;
   /** The lesson's own scene text (for reset). */
   lessonScene(): string;
+  /** The text was typed in (called before it is checked); e.g. a scene from a link stops being one. */
+  edited?(): void;
 }
 
 function button(text: string, testid: string, title = ""): HTMLButtonElement {
@@ -154,32 +157,56 @@ function button(text: string, testid: string, title = ""): HTMLButtonElement {
   return b;
 }
 
+/** What the editor needs of its text view: the code editor once loaded, a plain holder before. */
+interface TextView {
+  readonly text: string;
+  setText(text: string, typed?: boolean): void;
+  setMarks(marks: Mark[]): void;
+  gotoLine(line: number): void;
+  setInvalid(invalid: boolean): void;
+}
+
+/**
+ * The text before the code editor is loaded (CodeMirror is a chunk of its own, fetched when the
+ * scene box is first opened, so the page does not wait for it): it keeps what the code editor will
+ * show.
+ */
+class PlainText implements TextView {
+  text = "";
+  marks: Mark[] = [];
+  invalid = false;
+  line: number | null = null;
+  constructor(private readonly onChange: () => void) {}
+  setText(text: string, typed = false): void {
+    this.text = text;
+    if (typed) this.onChange();
+  }
+  setMarks(marks: Mark[]): void {
+    this.marks = marks;
+  }
+  gotoLine(line: number): void {
+    this.line = line;
+  }
+  setInvalid(invalid: boolean): void {
+    this.invalid = invalid;
+  }
+}
+
 export class SceneEditor {
   private readonly o: EditorOptions;
-  private readonly gutter: HTMLDivElement;
+  private code: TextView;
+  private loading: Promise<CodeEditor> | null = null;
   private readonly status: HTMLParagraphElement;
   private readonly list: HTMLUListElement;
   private readonly materialSelect: HTMLSelectElement;
   private timer = 0;
   private seq = 0;
   private lastGood = "";
-  private lines = 0;
-  /** The gutter's marks by line, and the range of lines it has drawn (null: draw again). */
-  private marks = new Map<number, { cls: string; msgs: string[] }>();
-  private drawn: { first: number; last: number } | null = null;
+  /** The text shown is a scene from a link, not the lesson's stored edit (until it is edited). */
+  private shared = false;
 
   constructor(o: EditorOptions) {
     this.o = o;
-    const ta = o.textarea;
-    const wrap = document.createElement("div");
-    wrap.className = "editor";
-    this.gutter = document.createElement("div");
-    this.gutter.className = "gutter";
-    this.gutter.setAttribute("aria-hidden", "true");
-    ta.replaceWith(wrap);
-    wrap.append(this.gutter, ta);
-    ta.wrap = "off";
-    ta.setAttribute("aria-describedby", "editor-status");
     this.status = document.createElement("p");
     this.status.id = "editor-status";
     this.status.className = "editor-status";
@@ -188,13 +215,10 @@ export class SceneEditor {
     this.list = document.createElement("ul");
     this.list.className = "editor-errors";
     this.list.dataset.testid = "editor-errors";
-    wrap.after(this.status, this.list);
-
-    ta.addEventListener("input", () => this.changed());
-    ta.addEventListener("scroll", () => this.drawGutter());
-    new ResizeObserver(() => {
-      this.gutter.style.height = `${ta.offsetHeight}px`;
-    }).observe(ta);
+    o.parent.classList.add("scene-editor");
+    o.parent.dataset.state = "loading";
+    this.code = new PlainText(() => this.changed());
+    o.parent.after(this.status, this.list);
 
     // open / save / OBJ import
     const row = document.createElement("div");
@@ -215,16 +239,7 @@ export class SceneEditor {
       else this.setText(await f.text());
     });
     const saveBtn = button("Save scene file", "scene-save", "Download the editor's scene as a JSON file");
-    saveBtn.addEventListener("click", () => {
-      const blob = new Blob([ta.value], { type: "application/json" });
-      const a = document.createElement("a");
-      a.href = URL.createObjectURL(blob);
-      a.download = `${o.lessonId() ?? "scene"}.scene.json`;
-      document.body.append(a);
-      a.click();
-      a.remove();
-      window.setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
-    });
+    saveBtn.addEventListener("click", () => this.download());
     row.append(openBtn, openInput, saveBtn);
 
     const obj = document.createElement("div");
@@ -256,18 +271,74 @@ export class SceneEditor {
     });
     obj.append(lab, objBtn, objInput);
     o.container.append(row, obj);
-    ta.addEventListener("focus", () => this.refreshMaterials());
-    this.renderGutter([]);
+  }
+
+  /** The editor's text. */
+  get text(): string {
+    return this.code.text;
+  }
+
+  /**
+   * Loads the code editor (once) and puts it in place of the plain text, with the text, marks and
+   * state it held. `[data-testid=scene-editor]` gets data-state="ready" then.
+   */
+  load(): Promise<CodeEditor> {
+    this.loading ??= import("./codeEditor").then(({ CodeEditor }) => {
+      const plain = this.code as PlainText;
+      const code = new CodeEditor({
+        parent: this.o.parent,
+        label: "Scene JSON",
+        describedBy: this.status.id,
+        onChange: () => this.changed(),
+        onFocus: () => this.refreshMaterials(),
+      });
+      code.setText(plain.text);
+      code.setMarks(plain.marks);
+      code.setInvalid(plain.invalid);
+      this.code = code;
+      this.o.parent.dataset.state = "ready";
+      if (plain.line !== null) code.gotoLine(plain.line);
+      return code;
+    });
+    return this.loading;
   }
 
   /** The scene text to load for a lesson: the last valid edit, or the lesson's scene. Fills the editor. */
   open(lessonId: string, lessonScene: string): string {
     const e = loadEdit(this.o.storage, lessonId);
+    this.shared = false;
     this.lastGood = e?.good ?? lessonScene;
-    this.o.textarea.value = e?.text ?? lessonScene;
+    this.code.setText(e?.text ?? lessonScene);
     this.refreshMaterials();
     void this.check(false);
     return this.lastGood;
+  }
+
+  /**
+   * Shows a scene that came with a link (#scene=, ?scene=) for the lesson: it is checked like any
+   * text, and rendered as the scene; the lesson's own stored edit is left alone until this text is
+   * edited (then it becomes the lesson's edit). Returns the text to load.
+   */
+  openShared(text: string, source: string): string {
+    this.shared = true;
+    this.lastGood = text;
+    this.code.setText(text);
+    this.refreshMaterials();
+    void this.check(false, `The scene from ${source}.`);
+    return text;
+  }
+
+  /** Puts a text in the editor as the scene in view (a lesson's other scene, a lab's preset), not as
+   * an edit: nothing is stored until it is edited. */
+  show(text: string): void {
+    this.shared = false;
+    this.seq++;
+    window.clearTimeout(this.timer);
+    this.code.setText(text);
+    this.code.setMarks([]);
+    this.list.replaceChildren();
+    this.setStatus("valid", "");
+    this.refreshMaterials();
   }
 
   /** Whether the lesson has a stored edit. */
@@ -280,18 +351,21 @@ export class SceneEditor {
     const id = this.o.lessonId();
     if (id) saveEdit(this.o.storage, id, null);
     const text = this.o.lessonScene();
+    this.shared = false;
     this.lastGood = text;
-    this.o.textarea.value = text;
+    this.seq++;
+    window.clearTimeout(this.timer);
+    this.code.setText(text);
+    this.code.setMarks([]);
     this.o.showErrors([]);
     this.setStatus("valid", "The lesson's scene.");
     this.list.replaceChildren();
-    this.renderGutter([]);
     return text;
   }
 
+  /** Replaces the text as if typed (an opened file, an import): kept, checked and applied. */
   setText(text: string): void {
-    this.o.textarea.value = text;
-    this.changed(true);
+    this.code.setText(text, true);
   }
 
   /** Validates now and applies if valid (the Apply button). */
@@ -300,9 +374,21 @@ export class SceneEditor {
     void this.check(true);
   }
 
+  /** Downloads the editor's text as a scene file. */
+  download(): void {
+    const blob = new Blob([this.text], { type: "application/json" });
+    const a = document.createElement("a");
+    a.href = URL.createObjectURL(blob);
+    a.download = `${this.o.lessonId() ?? "scene"}.scene.json`;
+    document.body.append(a);
+    a.click();
+    a.remove();
+    window.setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+  }
+
   importObj(objText: string, name = "mesh.obj"): void {
     const material = this.materialSelect.value;
-    const r = addObjMesh(this.o.textarea.value, objText, material);
+    const r = addObjMesh(this.text, objText, material);
     if ("errors" in r) {
       this.setStatus("invalid", `Could not import ${name}:`);
       this.fillList(r.errors.map((m) => ({ text: m, line: null })));
@@ -322,7 +408,7 @@ export class SceneEditor {
   private refreshMaterials(): void {
     let names: string[] = [];
     try {
-      const s = JSON.parse(this.o.textarea.value) as { materials?: Record<string, unknown> };
+      const s = JSON.parse(this.text) as { materials?: Record<string, unknown> };
       names = Object.keys(s.materials ?? {});
     } catch {
       // keep the old list
@@ -340,20 +426,22 @@ export class SceneEditor {
     if (names.includes(cur)) this.materialSelect.value = cur;
   }
 
-  private changed(now = false): void {
+  private changed(): void {
     const id = this.o.lessonId();
-    const text = this.o.textarea.value;
+    const text = this.text;
+    if (this.shared) {
+      this.shared = false;
+      this.o.edited?.();
+    }
     if (id) saveEdit(this.o.storage, id, { text, good: this.lastGood });
-    this.renderGutterCount(text);
     this.setStatus("pending", "Checking…");
     window.clearTimeout(this.timer);
-    if (now) void this.check(true);
-    else this.timer = window.setTimeout(() => void this.check(true), 350);
+    this.timer = window.setTimeout(() => void this.check(true), 350);
   }
 
-  private async check(apply: boolean): Promise<void> {
+  private async check(apply: boolean, validNote = ""): Promise<void> {
     const seq = ++this.seq;
-    const text = this.o.textarea.value;
+    const text = this.text;
     let r: ValidationResult;
     try {
       r = await this.o.validate(text);
@@ -364,9 +452,11 @@ export class SceneEditor {
     }
     if (seq !== this.seq) return;
     const errs = r.errors;
-    this.renderGutter([
-      ...errs.map((d) => ({ d, cls: "err" })),
-      ...r.warnings.map((d) => ({ d, cls: "warn" })),
+    const mark = (d: Diagnostic, severity: Mark["severity"]): Mark[] =>
+      d.line == null ? [] : [{ line: d.line, column: d.column, message: diagnosticText(d), severity }];
+    this.code.setMarks([
+      ...errs.flatMap((d) => mark(d, "error")),
+      ...r.warnings.flatMap((d) => mark(d, "warning")),
     ]);
     this.fillList([
       ...errs.map((d) => ({ text: diagnosticText(d), line: d.line })),
@@ -386,12 +476,13 @@ export class SceneEditor {
     const changed = text !== this.lastGood;
     this.lastGood = text;
     let kept = true;
-    if (id) {
+    if (id && !this.shared) {
       if (text === this.o.lessonScene()) saveEdit(this.o.storage, id, null);
       else kept = saveEdit(this.o.storage, id, { text, good: text });
     }
     const note = kept ? "" : " (Too large to keep in this browser: a reload brings back the lesson's scene.)";
-    this.setStatus("valid", `${changed ? "Valid — rendering the edited scene." : "Valid."}${note}`);
+    const say = validNote || (changed ? "Valid — rendering the edited scene." : "Valid.");
+    this.setStatus("valid", `${say}${note}`);
     if (apply && changed) this.o.apply(text);
   }
 
@@ -403,7 +494,7 @@ export class SceneEditor {
   ): void {
     this.status.dataset.state = state;
     this.status.textContent = text;
-    this.o.textarea.setAttribute("aria-invalid", String(textInvalid));
+    this.code.setInvalid(textInvalid);
   }
 
   private fillList(items: { text: string; line: number | null }[]): void {
@@ -424,82 +515,7 @@ export class SceneEditor {
   }
 
   gotoLine(line: number): void {
-    const ta = this.o.textarea;
-    const lines = ta.value.split("\n");
-    let start = 0;
-    for (let i = 0; i < line - 1 && i < lines.length; i++) start += (lines[i]?.length ?? 0) + 1;
-    const end = start + (lines[line - 1]?.length ?? 0);
-    ta.focus();
-    ta.setSelectionRange(start, end);
-    const lh = Number.parseFloat(getComputedStyle(ta).lineHeight) || 16;
-    ta.scrollTop = Math.max(0, (line - 4) * lh);
-  }
-
-  private renderGutterCount(text: string): void {
-    const n = lineCount(text);
-    if (n !== this.lines) this.renderGutter([], n);
-  }
-
-  /** Sets the gutter's line count and marks (errors and warnings at their lines), and draws it. */
-  private renderGutter(marks: { d: Diagnostic; cls: string }[], count?: number): void {
-    this.lines = count ?? lineCount(this.o.textarea.value);
-    const byLine = new Map<number, { cls: string; msgs: string[] }>();
-    for (const { d, cls } of marks) {
-      if (d.line == null) continue;
-      const e = byLine.get(d.line) ?? { cls, msgs: [] };
-      if (cls === "err") e.cls = "err";
-      e.msgs.push(diagnosticText(d));
-      byLine.set(d.line, e);
-    }
-    this.marks = byLine;
-    this.drawn = null;
-    this.drawGutter();
-  }
-
-  /**
-   * Draws the gutter's line numbers: all of them up to GUTTER_ALL_LINES lines; past that only the
-   * ones in view (and a margin), between spacers as tall as the lines left out, so a mesh of 100k
-   * lines costs a hundred elements, not 100k (redrawn as the text scrolls).
-   */
-  private drawGutter(): void {
-    const ta = this.o.textarea;
-    let first = 1;
-    let last = this.lines;
-    let lh = 0;
-    if (this.lines > GUTTER_ALL_LINES) {
-      lh = Number.parseFloat(getComputedStyle(this.gutter).lineHeight) || 16;
-      const margin = 100;
-      first = Math.max(1, Math.floor(ta.scrollTop / lh) + 1 - margin);
-      last = Math.min(this.lines, first + Math.ceil(ta.clientHeight / lh) + 2 * margin);
-    }
-    const d = this.drawn;
-    const inView = Math.floor(ta.scrollTop / (lh || 1)) + 1;
-    if (d && d.first <= Math.max(1, inView - 20) && d.last >= Math.min(this.lines, inView + 60)) {
-      this.gutter.scrollTop = ta.scrollTop;
-      return;
-    }
-    this.drawn = { first, last };
-    const frag = document.createDocumentFragment();
-    const spacer = (lines: number) => {
-      const div = document.createElement("div");
-      div.style.height = `${lines * lh}px`;
-      frag.append(div);
-    };
-    if (first > 1) spacer(first - 1);
-    for (let i = first; i <= last; i++) {
-      const div = document.createElement("div");
-      const m = this.marks.get(i);
-      div.textContent = m ? `● ${i}` : String(i);
-      if (m) {
-        div.className = m.cls;
-        div.title = m.msgs.join("\n");
-        div.dataset.testid = m.cls === "err" ? "error-line" : "warning-line";
-        div.dataset.line = String(i);
-      }
-      frag.append(div);
-    }
-    if (last < this.lines) spacer(this.lines - last);
-    this.gutter.replaceChildren(frag);
-    this.gutter.scrollTop = ta.scrollTop;
+    this.code.gotoLine(line);
+    void this.load();
   }
 }

@@ -35,6 +35,7 @@ describe("URL state", () => {
         workers: 1,
         step: 42,
         presenter: true,
+        scene: "https://example.org/scenes/a scene.json?v=2&x=1#top",
       },
       { ...emptyState(), max_depth: 17, epsilon: 1e-12, off: ["transmission"] },
     ];

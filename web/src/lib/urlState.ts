@@ -1,5 +1,6 @@
 // The view's state in the URL: ?lesson=…&pixel=X,Y&max_depth=…&min_contribution=…&epsilon=…
-// &offset=robust|fixed|none&shadows=off&…&orbit=yaw,pitch,distance — a link reopens the same view.
+// &offset=robust|fixed|none&shadows=off&…&orbit=yaw,pitch,distance&scene=URL — a link reopens the same
+// view. An edited scene travels in the fragment instead (#scene=…, edit/sceneLink.ts).
 import { type OffsetMethod, TERM_NAMES, type TermName, type TracerOptions } from "../core/types";
 
 export interface Orbit {
@@ -24,6 +25,8 @@ export interface UrlState {
   step: number | null;
   /** Presenter mode (projector): larger type, thicker rays, dimmed render. */
   presenter: boolean;
+  /** ?scene=URL: a scene file to fetch (CORS) instead of the lesson's (edit/sceneFetch.ts). */
+  scene: string | null;
 }
 
 export function emptyState(): UrlState {
@@ -39,6 +42,7 @@ export function emptyState(): UrlState {
     workers: null,
     step: null,
     presenter: false,
+    scene: null,
   };
 }
 
@@ -120,6 +124,11 @@ export function parseState(search: string): { state: UrlState; problems: string[
     else if (!(presenter === "0" || presenter === "off" || presenter === "false"))
       bad("presenter", presenter, "expected 1 or 0");
   }
+  const scene = q.get("scene");
+  if (scene !== null) {
+    if (scene.trim() !== "") state.scene = scene.trim();
+    else bad("scene", scene, "expected the URL of a scene file");
+  }
   return { state, problems };
 }
 
@@ -145,6 +154,7 @@ export function serializeState(state: UrlState): string {
   if (state.workers !== null) q.set("workers", fmt(state.workers));
   if (state.step !== null) q.set("step", fmt(state.step));
   if (state.presenter) q.set("presenter", "1");
+  if (state.scene !== null) q.set("scene", state.scene);
   const s = q.toString().replace(/%2C/g, ",");
   return s ? `?${s}` : "";
 }

@@ -8,6 +8,7 @@ import { SettingsPanel } from "../../app/settingsPanel";
 import { SharePanel } from "../../app/sharePanel";
 import { diagnosticText } from "../../core/errors";
 import { SceneEditor } from "../../edit/editor";
+import { incomingScene, type SharedScene } from "../../edit/sharedScene";
 import { validateScene } from "../../edit/validateScene";
 import { ImageView, OverlaySwitch } from "../../inspect/imageView";
 import { InspectView } from "../../inspect/inspectView";
@@ -41,7 +42,6 @@ const imageStack = $<HTMLDivElement>("image-stack");
 const imageCanvas = $<HTMLCanvasElement>("image");
 const overlay = $<HTMLCanvasElement>("overlay");
 const treeEl = $<HTMLUListElement>("ray-tree");
-const sceneText = $<HTMLTextAreaElement>("scene-text");
 const sceneBox = $<HTMLDetailsElement>("scene-box");
 
 // The step-through debugger over the selected pixel's tree.
@@ -120,6 +120,9 @@ new SharePanel(
   app,
   {
     copyLink: $<HTMLButtonElement>("copy-link"),
+    shareBox: document.getElementById("share-box"),
+    shareLink: document.getElementById("share-link") as HTMLInputElement | null,
+    shareNote: document.getElementById("share-note"),
     copyEmbed: document.getElementById("copy-embed") as HTMLButtonElement | null,
     embedBox: document.getElementById("embed-box"),
     embedCode: document.getElementById("embed-code") as HTMLTextAreaElement | null,
@@ -130,8 +133,18 @@ new SharePanel(
   drawOverlays,
 );
 
+// A scene that came with the link (#scene= or ?scene=URL): shown for the link's lesson until it is
+// edited, reset or left (then the link's scene part is dropped from the address bar).
+let shared: SharedScene | null = null;
+function dropShared(): void {
+  if (!shared && !app.view.scene) return;
+  shared = null;
+  if (location.hash) history.replaceState(null, "", `${location.pathname}${location.search}`);
+  if (app.view.scene) app.setView({ scene: null });
+}
+
 const editor = new SceneEditor({
-  textarea: sceneText,
+  parent: $<HTMLDivElement>("scene-editor"),
   container: sceneBox,
   storage: (() => {
     try {
@@ -145,8 +158,15 @@ const editor = new SceneEditor({
   showErrors: (lines) => app.setEditorErrors(lines),
   lessonId: () => app.state.lesson?.id ?? null,
   lessonScene: () => app.state.lesson?.sceneJson ?? "",
+  edited: dropShared,
 });
-const sceneFor = (l: Lesson) => editor.open(l.id, l.sceneJson);
+// The code editor (CodeMirror) is loaded when the scene box is first opened.
+sceneBox.addEventListener("toggle", () => {
+  if (sceneBox.open) void editor.load();
+});
+if (sceneBox.open) void editor.load();
+const sceneFor = (l: Lesson) =>
+  shared ? editor.openShared(shared.text, shared.source) : editor.open(l.id, l.sceneJson);
 
 const presenter = new Presenter({
   button: document.getElementById("presenter-toggle") as HTMLButtonElement | null,
@@ -162,7 +182,8 @@ document.addEventListener("keydown", (ev) => {
 // The labs: the epsilon lab in the settings panel (next to the offset and epsilon it drives), the
 // speed-vs-error panel under the layout.
 const host = labsHost(app, { imageStack, imageCanvas, overlay }, (text) => {
-  sceneText.value = text;
+  dropShared();
+  editor.show(text);
 });
 const epsilonLab = new EpsilonLab(host, app.labState);
 $<HTMLFormElement>("controls").after(epsilonLab.root);
@@ -174,6 +195,7 @@ for (const p of epsilonLab.problems) app.addUrlProblem(p);
 /** Choosing a lesson (menu, list, prev/next) opens it in a clean view. */
 function chooseLesson(l: Lesson | null): void {
   epsilonLab.leavePreset();
+  dropShared();
   void app.openLesson(l, l?.pixel ?? null, sceneFor, app.freshView(l?.id ?? null));
   app.writeUrl();
 }
@@ -200,7 +222,8 @@ new LessonPanel(
         return;
       }
       // The editor shows the other scene (it is not kept as an edit of the lesson); the header names it.
-      sceneText.value = scene.sceneJson;
+      dropShared();
+      editor.show(scene.sceneJson);
       void app.useScene(scene.sceneJson, {
         preset: { title: sceneTitle(l, scene), summary: scene.summary },
         customScene: false,
@@ -215,6 +238,7 @@ $<HTMLButtonElement>("scene-apply").addEventListener("click", () => {
 });
 $<HTMLButtonElement>("scene-reset").addEventListener("click", () => {
   epsilonLab.leavePreset();
+  dropShared();
   editor.reset();
   void app.openLesson(app.state.lesson, app.view.pixel, sceneFor);
   app.writeUrl();
@@ -237,16 +261,24 @@ Object.assign(window, {
       })),
     }),
     renderMarkdown: renderLessonHtml,
+    /** The scene editor's text (it draws only the lines in view, so the DOM does not hold it all). */
+    editorText: () => editor.text,
     workers: app.workerCount,
   },
 });
 
 // Start: the link's lesson (or the default) at the link's pixel (or the lesson's), unless the link
-// opens an epsilon-lab preset.
+// opens an epsilon-lab preset; with the link's scene (#scene=, ?scene=URL) when it has one.
 if (app.view.pixel === null && sceneBox.open) sceneBox.open = false;
-{
+void (async () => {
   const l = app.chooseLesson();
   const pixel = app.view.pixel ?? l?.pixel ?? null;
   if (app.view.lesson === null && l) app.setView({ lesson: l.id });
-  if (!epsilonLab.openFromUrl()) void app.openLesson(l, pixel, sceneFor);
-}
+  if (epsilonLab.openFromUrl()) return;
+  const incoming = await incomingScene(location.hash, app.view.scene, location.href);
+  if (incoming && "error" in incoming) {
+    app.addUrlProblem(incoming.error);
+    dropShared();
+  } else shared = incoming;
+  void app.openLesson(l, pixel, sceneFor);
+})();

@@ -1,11 +1,12 @@
 // embed.html: a lecture demo for slides. Only the image, the ray-tree overlay and a minimal stepper,
 // filling its iframe: embed.html?lesson=…&pixel=X,Y&step=N (plus any tracer setting of the app's
-// links). Renders in workers with transferable buffers (no SharedArrayBuffer, no special headers), so
+// links), and the scene of the app's links: #scene=… (an edited scene) or ?scene=URL (edit/sharedScene.ts). Renders in workers with transferable buffers (no SharedArrayBuffer, no special headers), so
 // it runs in an iframe of any origin.
 import { $ } from "../../lib/dom";
 import "./embed.css";
 import { errorLines } from "../../core/errors";
 import type { RayTree, SceneInfo } from "../../core/types";
+import { incomingScene } from "../../edit/sharedScene";
 import { drawTree } from "../../inspect/draw";
 import { drawOptions, type RayFocus } from "../../inspect/overlay";
 import { flatten } from "../../inspect/treeText";
@@ -54,8 +55,9 @@ const optionsJson = (): string => JSON.stringify(tracerOptions(state));
 
 function writeUrl(): void {
   const q = serializeState({ ...state, orbit: null });
-  history.replaceState(null, "", `${location.pathname}${q}`);
-  openFull.href = `index.html${q}`;
+  // the fragment (#scene=…) stays: it is the scene on show
+  history.replaceState(null, "", `${location.pathname}${q}${location.hash}`);
+  openFull.href = `index.html${q}${location.hash}`;
 }
 
 const stepper = new Stepper($<HTMLDivElement>("embed-stepper"), {
@@ -183,8 +185,17 @@ async function start(): Promise<void> {
   if (parsed.state.lesson !== null && parsed.state.lesson !== lesson.id)
     showError([`lesson=${parsed.state.lesson}: no such lesson; showing ${lesson.id}`]);
   document.title = `${lesson.title} — Ray Tree Lab`;
+  // The link's scene (validated by the core as it loads, like any scene) or the lesson's.
+  const incoming = await incomingScene(location.hash, state.scene, location.href);
+  if (incoming && "error" in incoming) {
+    imageCanvas.dataset.renderState = "error";
+    stack.dataset.treeState = "error";
+    showError([incoming.error]);
+    return;
+  }
+  const sceneJson = incoming?.text ?? lesson.sceneJson;
   try {
-    const [text] = await Promise.all([pool.load(1, lesson.sceneJson), tracer.load(1, lesson.sceneJson)]);
+    const [text] = await Promise.all([pool.load(1, sceneJson), tracer.load(1, sceneJson)]);
     info = JSON.parse(text) as SceneInfo;
   } catch (e) {
     imageCanvas.dataset.renderState = "error";

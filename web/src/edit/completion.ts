@@ -1,0 +1,147 @@
+// Completion for the scene editor: at a key, the fields the scene format allows there (sceneFields.ts)
+// that the object does not have yet; at a value, the scene's material names (an object's
+// "material"), the object kinds ("type") and the offset methods ("offset"). Where the cursor is comes
+// from lang-json's syntax tree (which tolerates the half-typed text an editor holds).
+import type { Completion, CompletionContext, CompletionResult } from "@codemirror/autocomplete";
+import { syntaxTree } from "@codemirror/language";
+import type { EditorState } from "@codemirror/state";
+import type { SyntaxNode } from "@lezer/common";
+import {
+  CAMERA_FIELDS,
+  type FieldDoc,
+  LIGHT_FIELDS,
+  MATERIAL_FIELDS,
+  OBJECT_TYPES,
+  OFFSET_METHODS,
+  objectFields,
+  RENDER_FIELDS,
+  TERM_FIELDS,
+  TOP_FIELDS,
+} from "./sceneFields";
+
+/** A JSON string token's text (its quotes removed), or null. */
+function stringText(state: EditorState, n: SyntaxNode | null): string | null {
+  if (!n) return null;
+  const raw = state.sliceDoc(n.from, n.to);
+  try {
+    const v = JSON.parse(raw) as unknown;
+    return typeof v === "string" ? v : null;
+  } catch {
+    return raw.replace(/^"|"$/g, "");
+  }
+}
+
+/** The key of a Property node. */
+const propertyName = (state: EditorState, prop: SyntaxNode) =>
+  stringText(state, prop.getChild("PropertyName"));
+
+/** The keys of an Object node's properties, each with its value node. */
+function properties(state: EditorState, obj: SyntaxNode): Map<string, SyntaxNode | null> {
+  const out = new Map<string, SyntaxNode | null>();
+  for (let c = obj.firstChild; c; c = c.nextSibling) {
+    if (c.name !== "Property") continue;
+    const name = propertyName(state, c);
+    if (name === null) continue;
+    const key = c.getChild("PropertyName");
+    let v = key?.nextSibling ?? null;
+    while (v && v.name === ":") v = v.nextSibling;
+    out.set(name, v);
+  }
+  return out;
+}
+
+/** Where an Object node sits in the scene: the keys (and "[]" for an array element) from the top. */
+function pathOf(state: EditorState, obj: SyntaxNode): string[] {
+  const path: string[] = [];
+  for (let n = obj.parent; n && n.name !== "JsonText"; n = n.parent) {
+    if (n.name === "Property") path.push(propertyName(state, n) ?? "?");
+    else if (n.name === "Array") path.push("[]");
+  }
+  return path.reverse();
+}
+
+/** The fields allowed in the object at `path` (null: not a place of the scene format). */
+function fieldsAt(state: EditorState, obj: SyntaxNode, path: string[]): FieldDoc[] | null {
+  const p = path.join("/");
+  if (p === "") return TOP_FIELDS;
+  if (p === "camera") return CAMERA_FIELDS;
+  if (p === "lights/[]") return LIGHT_FIELDS;
+  if (p === "render") return RENDER_FIELDS;
+  if (p === "render/terms") return TERM_FIELDS;
+  if (path.length === 2 && path[0] === "materials") return MATERIAL_FIELDS;
+  if (p === "objects/[]") return objectFields(stringText(state, properties(state, obj).get("type") ?? null));
+  return null;
+}
+
+/** The scene's material names (the keys of its top-level "materials"). */
+export function materialNames(state: EditorState): string[] {
+  const top = syntaxTree(state).topNode.getChild("Object");
+  const m = top ? properties(state, top).get("materials") : null;
+  return m?.name === "Object" ? [...properties(state, m).keys()] : [];
+}
+
+/** The innermost Object node around `pos`. */
+function enclosingObject(node: SyntaxNode | null, pos: number): SyntaxNode | null {
+  for (let n = node; n; n = n.parent) if (n.name === "Object" && n.from < pos) return n;
+  return null;
+}
+
+/** The scene editor's completion source. */
+export function sceneCompletion(ctx: CompletionContext): CompletionResult | null {
+  const { state, pos } = ctx;
+  const word = ctx.matchBefore(/"?[\w-]*/);
+  if (!word) return null;
+  if (word.from === word.to && !ctx.explicit) return null;
+  // What precedes the word: "{" or "," starts a key (in an object), ":" a value.
+  const before = state.sliceDoc(Math.max(0, word.from - 200), word.from).replace(/\s+$/, "");
+  const prev = before.slice(-1);
+  const quoted = word.text.startsWith('"');
+  // A closing quote already there (typed, or inserted by the bracket closer) is replaced too.
+  const to = state.sliceDoc(pos, pos + 1) === '"' && quoted ? pos + 1 : pos;
+  const node = syntaxTree(state).resolveInner(pos, -1);
+  const obj = enclosingObject(node, pos);
+
+  if (prev === "{" || prev === ",") {
+    if (!obj) return null;
+    // A "," inside an array (between values) is not a key.
+    for (let n: SyntaxNode | null = node; n && n !== obj; n = n.parent) if (n.name === "Array") return null;
+    const fields = fieldsAt(state, obj, pathOf(state, obj));
+    if (!fields) return null;
+    const have = properties(state, obj);
+    const colonAfter = /^\s*:/.test(state.sliceDoc(to, to + 50));
+    const options: Completion[] = fields
+      .filter((f) => !have.has(f.name) || word.text.replace(/"/g, "") === f.name)
+      .map((f) => ({
+        label: f.name,
+        detail: f.detail,
+        type: "property",
+        apply: colonAfter ? `"${f.name}"` : `"${f.name}": `,
+      }));
+    return { from: word.from, to, options, validFor: /^"?[\w-]*$/ };
+  }
+
+  if (prev === ":" && obj) {
+    const keyMatch = /"([\w-]+)"\s*:?$/.exec(before);
+    const key = keyMatch?.[1];
+    const path = pathOf(state, obj).join("/");
+    let values: string[] = [];
+    let detail = "";
+    if (key === "material" && path === "objects/[]") {
+      values = materialNames(state);
+      detail = "material";
+    } else if (key === "type" && path === "objects/[]") {
+      values = OBJECT_TYPES;
+      detail = "object kind";
+    } else if (key === "offset" && path === "render") {
+      values = OFFSET_METHODS;
+      detail = "offset method";
+    } else return null;
+    return {
+      from: word.from,
+      to,
+      options: values.map((v) => ({ label: v, detail, type: "constant", apply: `"${v}"` })),
+      validFor: /^"?[\w-]*$/,
+    };
+  }
+  return null;
+}

@@ -1,0 +1,131 @@
+// A scene carried in a link's fragment: `#scene=` + base64url(deflate-raw(UTF-8 scene text)), made and
+// read with the browser's CompressionStream / DecompressionStream (no library, nothing for the CSP to
+// allow). The fragment is never sent to a server, so a link holds an edited scene without any
+// hosting. A fragment is untrusted input, like a scene file: its length is checked before it is
+// decoded, the inflated text is capped while it streams out (a deflate bomb stops at the cap, it is
+// never inflated whole), and the text is then validated by the core like any other scene.
+// docs/sharing.md documents the format and these limits.
+
+/** The fragment's key: `#scene=<data>`. */
+export const SCENE_FRAGMENT_KEY = "scene";
+
+/**
+ * The longest link "Copy link" and "Copy embed code" make, characters. Browsers accept far longer
+ * URLs (Chromium 2 MB), but links travel through mail, chat, learning platforms and slide tools that
+ * cut or refuse long ones; 8,192 characters hold every lesson's scene (under 1,000 each) and edited
+ * scenes of 15–30 KB of JSON. Past it the scene goes as a file.
+ */
+export const MAX_LINK_CHARS = 8_192;
+
+/** The longest `#scene=` data read, characters (checked before decoding anything). */
+export const MAX_FRAGMENT_CHARS = 64 * 1024;
+
+/**
+ * The largest scene text a fragment may inflate to, bytes. Deflate compresses up to ~1000:1, so
+ * 64 K characters of fragment could otherwise expand to ~48 MB; a scene that fits a link is far
+ * below this.
+ */
+export const MAX_LINK_SCENE_BYTES = 1024 * 1024;
+
+const FORMAT = "deflate-raw" as CompressionFormat;
+
+function toBase64Url(bytes: Uint8Array): string {
+  let bin = "";
+  const CHUNK = 0x8000;
+  for (let i = 0; i < bytes.length; i += CHUNK)
+    bin += String.fromCharCode(...bytes.subarray(i, Math.min(bytes.length, i + CHUNK)));
+  return btoa(bin).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
+}
+
+/** The bytes of base64url text, or null when it is not base64url. */
+function fromBase64Url(s: string): Uint8Array | null {
+  if (!/^[A-Za-z0-9_-]*$/.test(s) || s.length % 4 === 1) return null;
+  const b64 = s.replace(/-/g, "+").replace(/_/g, "/") + "===".slice((s.length + 3) % 4);
+  try {
+    const bin = atob(b64);
+    const out = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
+    return out;
+  } catch {
+    return null;
+  }
+}
+
+async function readAll(stream: ReadableStream<Uint8Array>, cap: number): Promise<Uint8Array | "too-large"> {
+  const reader = stream.getReader();
+  const chunks: Uint8Array[] = [];
+  let total = 0;
+  try {
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      total += value.length;
+      // Stops inflating as soon as the output passes the cap (the rest is never produced).
+      if (total > cap) return "too-large";
+      chunks.push(value);
+    }
+  } finally {
+    reader.cancel().catch(() => {});
+  }
+  const out = new Uint8Array(total);
+  let at = 0;
+  for (const c of chunks) {
+    out.set(c, at);
+    at += c.length;
+  }
+  return out;
+}
+
+/** The fragment data (without `#scene=`) for a scene text. */
+export async function encodeScene(text: string): Promise<string> {
+  const bytes = new TextEncoder().encode(text);
+  const stream = new Blob([bytes]).stream().pipeThrough(new CompressionStream(FORMAT));
+  const packed = await readAll(stream, Number.POSITIVE_INFINITY);
+  return toBase64Url(packed as Uint8Array);
+}
+
+export type DecodedScene = { text: string } | { error: string };
+
+const kb = (n: number) => `${Math.round(n / 1024).toLocaleString("en")} KB`;
+
+/** The scene text in fragment data, or why it cannot be read. */
+export async function decodeScene(data: string, maxBytes = MAX_LINK_SCENE_BYTES): Promise<DecodedScene> {
+  const bad = (why: string) => ({ error: `The scene in this link (#scene=) ${why}` });
+  if (data.length > MAX_FRAGMENT_CHARS)
+    return bad(
+      `is ${data.length.toLocaleString("en")} characters long; links may carry up to ${MAX_FRAGMENT_CHARS.toLocaleString("en")}.`,
+    );
+  const bytes = fromBase64Url(data);
+  if (!bytes || bytes.length === 0) return bad("is not base64url data: the link may have been cut short.");
+  let out: Uint8Array | "too-large";
+  try {
+    const stream = new Blob([bytes as BlobPart]).stream().pipeThrough(new DecompressionStream(FORMAT));
+    out = await readAll(stream, maxBytes);
+  } catch {
+    return bad("is not deflate data: the link may have been cut short or changed.");
+  }
+  if (out === "too-large")
+    return bad(`inflates to more than ${kb(maxBytes)}; scenes in links may be up to ${kb(maxBytes)}.`);
+  try {
+    return { text: new TextDecoder("utf-8", { fatal: true }).decode(out) };
+  } catch {
+    return bad("is not UTF-8 text.");
+  }
+}
+
+/** The `#scene=` data of a location hash, or null when it has none. */
+export function sceneFragment(hash: string): string | null {
+  const h = hash.startsWith("#") ? hash.slice(1) : hash;
+  for (const part of h.split("&")) {
+    const eq = part.indexOf("=");
+    if (eq > 0 && part.slice(0, eq) === SCENE_FRAGMENT_KEY) return part.slice(eq + 1);
+  }
+  return null;
+}
+
+/** `href` with its fragment replaced by `#scene=<data>` (or removed, with null). */
+export function withSceneFragment(href: string, data: string | null): string {
+  const u = new URL(href);
+  u.hash = data === null ? "" : `${SCENE_FRAGMENT_KEY}=${data}`;
+  return u.href;
+}
