@@ -108,9 +108,13 @@ export function sceneCompletion(ctx: CompletionContext): CompletionResult | null
     const fields = fieldsAt(state, obj, pathOf(state, obj));
     if (!fields) return null;
     const have = properties(state, obj);
+    // the key being edited is offered too (it may be rewritten as itself)
+    let own: string | null = null;
+    for (let n: SyntaxNode | null = node; n && n !== obj; n = n.parent)
+      if (n.name === "PropertyName") own = stringText(state, n);
     const colonAfter = /^\s*:/.test(state.sliceDoc(to, to + 50));
     const options: Completion[] = fields
-      .filter((f) => !have.has(f.name) || word.text.replace(/"/g, "") === f.name)
+      .filter((f) => !have.has(f.name) || f.name === own)
       .map((f) => ({
         label: f.name,
         detail: f.detail,

@@ -317,15 +317,17 @@ export class SceneEditor {
   /**
    * Shows a scene that came with a link (#scene=, ?scene=) for the lesson: it is checked like any
    * text, and rendered as the scene; the lesson's own stored edit is left alone until this text is
-   * edited (then it becomes the lesson's edit). Returns the text to load.
+   * edited (then it becomes the lesson's edit). `good`: what to render when `text` is invalid (the
+   * lesson's scene: the invalid text is shown with its errors, like a bad edit). Returns the text to
+   * load.
    */
-  openShared(text: string, source: string): string {
+  openShared(text: string, source: string, good = text): string {
     this.shared = true;
-    this.lastGood = text;
+    this.lastGood = good;
     this.code.setText(text);
     this.refreshMaterials();
     void this.check(false, `The scene from ${source}.`);
-    return text;
+    return good;
   }
 
   /** Puts a text in the editor as the scene in view (a lesson's other scene, a lab's preset), not as

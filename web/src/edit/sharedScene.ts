@@ -8,6 +8,9 @@ import { decodeScene, sceneFragment } from "./sceneLink";
 export interface SharedScene {
   text: string;
   source: string;
+  /** Whether the core accepted it (set by the app after validating; an invalid one is shown with
+   * its errors over the lesson's scene). */
+  valid?: boolean;
 }
 
 /** The link's scene, why it could not be read, or null when the link has none. */

@@ -166,7 +166,9 @@ sceneBox.addEventListener("toggle", () => {
 });
 if (sceneBox.open) void editor.load();
 const sceneFor = (l: Lesson) =>
-  shared ? editor.openShared(shared.text, shared.source) : editor.open(l.id, l.sceneJson);
+  shared
+    ? editor.openShared(shared.text, shared.source, shared.valid === false ? l.sceneJson : shared.text)
+    : editor.open(l.id, l.sceneJson);
 
 const presenter = new Presenter({
   button: document.getElementById("presenter-toggle") as HTMLButtonElement | null,
@@ -279,6 +281,15 @@ void (async () => {
   if (incoming && "error" in incoming) {
     app.addUrlProblem(incoming.error);
     dropShared();
-  } else shared = incoming;
+  } else if (incoming) {
+    // checked first: an invalid scene from a link shows its errors in the editor over the lesson's
+    // scene (like a bad edit), never a blank image
+    const ok = await validateScene(incoming.text).then(
+      (r) => r.ok,
+      () => true,
+    );
+    shared = { ...incoming, valid: ok };
+    if (!ok) void editor.load().then(() => sceneBox.setAttribute("open", ""));
+  }
   void app.openLesson(l, pixel, sceneFor);
 })();
