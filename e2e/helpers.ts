@@ -87,7 +87,7 @@ export async function clickPixel(page: Page, x: number, y: number): Promise<void
 // ---------------------------------------------------------------------------------------------- scene editor
 // The scene editor is CodeMirror (web/src/edit/codeEditor.ts), loaded when "Scene JSON" is opened. It
 // draws only the lines in view, so the whole text is read through the page's hook, and text is put
-// in by typing (a real input event: select all, insert), as a user pastes.
+// in as a user pastes it.
 
 /** The editor's editable element. */
 export const sceneEditorContent = (page: Page) => page.locator("[data-testid=scene-editor] .cm-content");
@@ -107,12 +107,20 @@ export function sceneText(page: Page): Promise<string> {
   );
 }
 
-/** Replaces the editor's text as a user would (select all, then the new text as one input). */
+/** Replaces the editor's text as a user would: select all (keys), then paste the new text (a paste
+ * event carrying it, as the clipboard delivers it; typing 30 KB key by key would take minutes). */
 export async function setSceneText(page: Page, text: string): Promise<void> {
   await openSceneEditor(page);
   const content = sceneEditorContent(page);
   await content.click();
   await page.keyboard.press("ControlOrMeta+a");
-  if (text === "") await page.keyboard.press("Delete");
-  else await page.keyboard.insertText(text);
+  if (text === "") {
+    await page.keyboard.press("Delete");
+    return;
+  }
+  await content.evaluate((el, t) => {
+    const data = new DataTransfer();
+    data.setData("text/plain", t);
+    el.dispatchEvent(new ClipboardEvent("paste", { clipboardData: data, bubbles: true, cancelable: true }));
+  }, text);
 }
