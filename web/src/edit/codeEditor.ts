@@ -75,6 +75,17 @@ class DiagnosticMarker extends GutterMarker {
   }
 }
 
+/** Whether the text is what is wrong (aria-invalid): state, since CodeMirror owns its content element. */
+const setInvalidEffect = StateEffect.define<boolean>();
+const invalidField = StateField.define<boolean>({
+  create: () => false,
+  update(v, tr) {
+    for (const e of tr.effects) if (e.is(setInvalidEffect)) return e.value;
+    return v;
+  },
+  provide: (f) => EditorView.contentAttributes.from(f, (v) => ({ "aria-invalid": String(v) })),
+});
+
 const setMarkers = StateEffect.define<RangeSet<GutterMarker>>();
 const markerField = StateField.define<RangeSet<GutterMarker>>({
   create: () => RangeSet.empty,
@@ -190,6 +201,11 @@ export class CodeEditor {
 
   constructor(o: CodeEditorOptions) {
     const shadow = o.parent.shadowRoot ?? o.parent.attachShadow({ mode: "open" });
+    // Keys typed in the editor (or its search field) are text, not the page's shortcuts (N, B, H,
+    // P…): out of a shadow root their target is the host, which the shortcuts' "is this a text
+    // field?" test cannot see into, so they stop here.
+    for (const type of ["keydown", "keypress", "keyup"] as const)
+      o.parent.addEventListener(type, (ev) => ev.stopPropagation());
     const mount = document.createElement("div");
     shadow.replaceChildren(mount);
     this.view = new EditorView({
@@ -201,6 +217,7 @@ export class CodeEditor {
           lineNumbers(),
           gutter({ class: "cm-diag-gutter", markers: (v) => v.state.field(markerField) }),
           markerField,
+          invalidField,
           foldGutter(),
           highlightActiveLineGutter(),
           history(),
@@ -289,6 +306,7 @@ export class CodeEditor {
   }
 
   setInvalid(invalid: boolean): void {
-    this.view.contentDOM.setAttribute("aria-invalid", String(invalid));
+    if (this.view.state.field(invalidField) !== invalid)
+      this.view.dispatch({ effects: setInvalidEffect.of(invalid) });
   }
 }

@@ -3,7 +3,7 @@ import { json } from "@codemirror/lang-json";
 import { ensureSyntaxTree } from "@codemirror/language";
 import { EditorState } from "@codemirror/state";
 import { describe, expect, it } from "vitest";
-import { materialNames, sceneCompletion } from "./completion";
+import { completionChange, materialNames, sceneCompletion } from "./completion";
 
 /** The completion at "|" in `text`. */
 function complete(text: string, explicit = false): CompletionResult | null {
@@ -43,17 +43,28 @@ describe("the editor's completion", () => {
     expect(inTerms).toContain("shadows");
   });
 
-  it("inserts a key with its colon, replacing a closing quote already typed", () => {
+  it("filters by the word after the quote; a pick replaces the quotes, a key gets its colon", () => {
     const r = complete('{ "render": { "max_d|" } }');
-    expect(r?.options.find((o) => o.label === "max_depth")?.apply).toBe('"max_depth": ');
-    expect(r?.from).toBe('{ "render": { '.length);
-    expect(r?.to).toBe('{ "render": { "max_d"'.length);
+    expect(r?.from).toBe('{ "render": { "'.length);
+    expect(r?.validFor instanceof RegExp && r.validFor.test("max_d")).toBe(true);
+    const doc = '{ "render": { "max_d" } }';
+    const state = EditorState.create({ doc });
+    const start = '{ "render": { '.length;
+    const ch = completionChange(state, start, start + '"max_d'.length, '"max_depth": ');
+    const after = state.update({ changes: ch }).state.doc.toString();
+    expect(after).toBe('{ "render": { "max_depth":  } }');
+    // without a quote typed, only the word is replaced
+    const bare = EditorState.create({ doc: "{ max }" });
+    expect(completionChange(bare, 2, 5, '"max_depth": ')).toEqual({
+      from: 2,
+      to: 5,
+      insert: '"max_depth": ',
+    });
   });
 
   it("offers the scene's material names at an object's material, and the kinds at its type", () => {
     const r = complete(SCENE.replace('"material": "glass"', '"material": "|'));
     expect(labels(r)).toEqual(["glass", "red clay"]);
-    expect(r?.options[1]?.apply).toBe('"red clay"');
     expect(labels(complete(SCENE.replace('"type": "sphere"', '"type": "|')))).toEqual([
       "sphere",
       "plane",

@@ -2,9 +2,16 @@
 // that the object does not have yet; at a value, the scene's material names (an object's
 // "material"), the object kinds ("type") and the offset methods ("offset"). Where the cursor is comes
 // from lang-json's syntax tree (which tolerates the half-typed text an editor holds).
-import type { Completion, CompletionContext, CompletionResult } from "@codemirror/autocomplete";
-import { syntaxTree } from "@codemirror/language";
+import {
+  type Completion,
+  type CompletionContext,
+  type CompletionResult,
+  insertCompletionText,
+  pickedCompletion,
+} from "@codemirror/autocomplete";
+import { ensureSyntaxTree, syntaxTree } from "@codemirror/language";
 import type { EditorState } from "@codemirror/state";
+import type { EditorView } from "@codemirror/view";
 import type { SyntaxNode } from "@lezer/common";
 import {
   CAMERA_FIELDS,
@@ -75,7 +82,9 @@ function fieldsAt(state: EditorState, obj: SyntaxNode, path: string[]): FieldDoc
 
 /** The scene's material names (the keys of its top-level "materials"). */
 export function materialNames(state: EditorState): string[] {
-  const top = syntaxTree(state).topNode.getChild("Object");
+  const top = (ensureSyntaxTree(state, state.doc.length, 200) ?? syntaxTree(state)).topNode.getChild(
+    "Object",
+  );
   const m = top ? properties(state, top).get("materials") : null;
   return m?.name === "Object" ? [...properties(state, m).keys()] : [];
 }
@@ -84,6 +93,39 @@ export function materialNames(state: EditorState): string[] {
 function enclosingObject(node: SyntaxNode | null, pos: number): SyntaxNode | null {
   for (let n = node; n; n = n.parent) if (n.name === "Object" && n.from < pos) return n;
   return null;
+}
+
+/**
+ * The change a picked completion makes: `text` replaces from `start` (the opening quote, when the
+ * user typed one) to `to`, and a closing quote right after (typed, or put there by the bracket
+ * closer) too.
+ */
+export function completionChange(
+  state: EditorState,
+  start: number,
+  to: number,
+  text: string,
+): { from: number; to: number; insert: string } {
+  const quoted = state.sliceDoc(start, start + 1) === '"';
+  const end = quoted && state.sliceDoc(to, to + 1) === '"' ? to + 1 : to;
+  return { from: start, to: end, insert: text };
+}
+
+/** A completion inserting `text` over the typed word from `start` (its quote included). */
+function option(label: string, detail: string, type: string, text: string, start: number): Completion {
+  const c: Completion = {
+    label,
+    detail,
+    type,
+    apply: (view: EditorView, _c: Completion, _from: number, to: number) => {
+      const ch = completionChange(view.state, start, to, text);
+      view.dispatch({
+        ...insertCompletionText(view.state, ch.insert, ch.from, ch.to),
+        annotations: pickedCompletion.of(c),
+      });
+    },
+  };
+  return c;
 }
 
 /** The scene editor's completion source. */
@@ -96,9 +138,12 @@ export function sceneCompletion(ctx: CompletionContext): CompletionResult | null
   const before = state.sliceDoc(Math.max(0, word.from - 200), word.from).replace(/\s+$/, "");
   const prev = before.slice(-1);
   const quoted = word.text.startsWith('"');
-  // A closing quote already there (typed, or inserted by the bracket closer) is replaced too.
+  // The list filters by what follows the quote; a pick replaces the quote too (completionChange).
+  const from = quoted ? word.from + 1 : word.from;
   const to = state.sliceDoc(pos, pos + 1) === '"' && quoted ? pos + 1 : pos;
-  const node = syntaxTree(state).resolveInner(pos, -1);
+  // The tree up to a little past the cursor (a busy page may not have parsed the last keystroke yet).
+  const tree = ensureSyntaxTree(state, Math.min(state.doc.length, pos + 4000), 200) ?? syntaxTree(state);
+  const node = tree.resolveInner(pos, -1);
   const obj = enclosingObject(node, pos);
 
   if (prev === "{" || prev === ",") {
@@ -115,13 +160,10 @@ export function sceneCompletion(ctx: CompletionContext): CompletionResult | null
     const colonAfter = /^\s*:/.test(state.sliceDoc(to, to + 50));
     const options: Completion[] = fields
       .filter((f) => !have.has(f.name) || f.name === own)
-      .map((f) => ({
-        label: f.name,
-        detail: f.detail,
-        type: "property",
-        apply: colonAfter ? `"${f.name}"` : `"${f.name}": `,
-      }));
-    return { from: word.from, to, options, validFor: /^"?[\w-]*$/ };
+      .map((f) =>
+        option(f.name, f.detail, "property", colonAfter ? `"${f.name}"` : `"${f.name}": `, word.from),
+      );
+    return { from, options, validFor: /^[\w-]*$/ };
   }
 
   if (prev === ":" && obj) {
@@ -141,10 +183,9 @@ export function sceneCompletion(ctx: CompletionContext): CompletionResult | null
       detail = "offset method";
     } else return null;
     return {
-      from: word.from,
-      to,
-      options: values.map((v) => ({ label: v, detail, type: "constant", apply: `"${v}"` })),
-      validFor: /^"?[\w-]*$/,
+      from,
+      options: values.map((v) => option(v, detail, "constant", JSON.stringify(v), word.from)),
+      validFor: /^[\w-]*$/,
     };
   }
   return null;
