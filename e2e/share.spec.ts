@@ -191,7 +191,7 @@ test("?scene=URL opens a scene from another origin that allows it; refused, miss
     await expect(page.getByTestId("lesson-title")).toContainText("edited scene");
     expect(await sceneText(page)).toBe(served);
     const bg = (await hook<{ background: number[] }>(page, "sceneInfo")).background;
-    [0.6, 0.1, 0.1].forEach((v, i) => expect(bg[i]).toBeCloseTo(v, 6));
+    for (const [i, v] of [0.6, 0.1, 0.1].entries()) expect(bg[i]).toBeCloseTo(v, 6);
     await expect(page.getByTestId("scene-errors")).toBeHidden();
     // …and a link copied from it keeps ?scene=URL (the scene is not edited here)
     await page.getByTestId("copy-link").click();
