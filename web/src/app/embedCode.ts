@@ -1,5 +1,6 @@
 // The "copy embed code" snippet: an <iframe> of embed.html showing this view (lesson, pixel, step and
-// tracer settings), sized to the image.
+// tracer settings, and an edited scene in the #scene= fragment), sized to the image.
+import { withSceneFragment } from "../edit/sceneLink";
 import { withParams } from "../labs/labState";
 import { serializeState, type UrlState } from "../lib/urlState";
 import { packParam, withPackParam } from "../teach/pack";
@@ -9,9 +10,10 @@ const escapeAttr = (s: string) =>
 
 /**
  * The embed page's URL for a state, next to the page at `pageHref` (its lesson pack and its
- * whole-image view and A/B setting, `view=`, `ab=`, `abmode=`, kept).
+ * whole-image view and A/B setting, `view=`, `ab=`, `abmode=`, kept); `sceneData`: an edited
+ * scene's #scene= data (edit/sceneLink.ts).
  */
-export function embedUrl(pageHref: string, state: UrlState): string {
+export function embedUrl(pageHref: string, state: UrlState, sceneData: string | null = null): string {
   let q = withPackParam(
     serializeState({ ...state, orbit: null, workers: null, presenter: false }),
     packParam(new URL(pageHref).search),
@@ -24,7 +26,7 @@ export function embedUrl(pageHref: string, state: UrlState): string {
     if (v !== null) views.push([k, v]);
   }
   if (views.length) q = withParams(q, views).replace(/%3A/g, ":");
-  return new URL(`embed.html${q}`, pageHref).href;
+  return withSceneFragment(new URL(`embed.html${q}`, pageHref).href, sceneData);
 }
 
 export function embedSnippet(
@@ -33,8 +35,9 @@ export function embedSnippet(
   width: number,
   height: number,
   title?: string,
+  sceneData: string | null = null,
 ): string {
   // room for the minimal stepper under the image
   const h = Math.round(height + 64);
-  return `<iframe src="${escapeAttr(embedUrl(pageHref, state))}" width="${Math.round(width)}" height="${h}" style="border:0;max-width:100%" loading="lazy" title="${escapeAttr(`Ray Tree Lab: ${title ?? "ray tree"}`)}"></iframe>`;
+  return `<iframe src="${escapeAttr(embedUrl(pageHref, state, sceneData))}" width="${Math.round(width)}" height="${h}" style="border:0;max-width:100%" loading="lazy" title="${escapeAttr(`Ray Tree Lab: ${title ?? "ray tree"}`)}"></iframe>`;
 }
