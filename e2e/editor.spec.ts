@@ -58,12 +58,18 @@ test("the editor marks the core's errors at their line and column, searches, com
   await expect(popup).toBeVisible();
   const options = popup.locator("li .cm-completionLabel");
   await expect(options).toHaveText(["material"]);
-  await page.keyboard.press("Enter");
+  // CodeMirror ignores keys for its `interactionDelay` (75 ms) after a completion list opens, so
+  // that fast typing cannot pick by accident: a person reads the list first, and so does this test.
+  const accept = async () => {
+    await page.waitForTimeout(150);
+    await page.keyboard.press("Enter");
+  };
+  await accept();
   await page.keyboard.type('"');
   await expect(options).toHaveText(["clay", "glass"]);
   await page.keyboard.type("gl");
   await expect(options).toHaveText(["glass"]);
-  await page.keyboard.press("Enter");
+  await accept();
   const completed = SCENE.replace('"radius": 1 }', '"radius": 1, "material": "glass" }');
   await expect.poll(() => sceneText(page)).toBe(completed);
   await expect(status).toHaveAttribute("data-state", "valid");

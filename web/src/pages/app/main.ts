@@ -152,7 +152,10 @@ const viewPanel = new ViewPanel(app, statsService, {
 // The A/B comparison of two settings, down to the differing rays of the selected pixel.
 const abPanel = new AbPanel(app, statsService, treeEl);
 // Both under the image's figures (the rays by kind and the timing line come first).
-const imageFigures = imageStack.parentElement?.querySelector(".render-timing") ?? imageStack;
+// Under the image's figures (its timing line), in the image's panel: not inside the image's frame,
+// which sizes and centres the image alone.
+const imagePanel = imageStack.closest(".image-panel") ?? imageStack.parentElement;
+const imageFigures = imagePanel?.querySelector(".render-timing") ?? imageStack;
 imageFigures.after(viewPanel.root, abPanel.root);
 
 const drawOverlays = () => {
