@@ -195,7 +195,9 @@ test("?scene=URL opens a scene from another origin that allows it; refused, miss
     await expect(page.getByTestId("scene-errors")).toBeHidden();
     // …and a link copied from it keeps ?scene=URL (the scene is not edited here)
     await page.getByTestId("copy-link").click();
-    await expect(page.getByTestId("share-link")).toHaveValue(/scene=http%3A%2F%2F127\.0\.0\.1/);
+    await expect(page.getByTestId("share-link")).toHaveValue(/[?&]scene=/);
+    const copied = new URL(await page.getByTestId("share-link").inputValue());
+    expect(copied.searchParams.get("scene")).toBe(`${OTHER}/cors/scene.json`);
     // embed.html takes it too
     await open(`${OTHER}/cors/scene.json`, "embed.html");
     await waitRendered(page);
