@@ -3,6 +3,7 @@
 // is checked from Content-Length before reading and again while the body streams (the same limit as
 // an opened file, fileLimits.ts); the text is then validated by the core like any scene. Every
 // failure is a sentence naming the URL and what to do (docs/sharing.md).
+import { readCapped } from "../lib/readCapped";
 import { MAX_SCENE_FILE_BYTES } from "./fileLimits";
 
 /** How long a scene fetch may take, ms (a slow or stalled server gets an error, not a blank page). */
@@ -61,27 +62,9 @@ export async function fetchScene(url: string, o: FetchOptions = {}): Promise<Fet
     if (Number.isFinite(declared) && declared > maxBytes)
       return fail(`it is ${mib(declared)}; scene files of up to ${mib(maxBytes)} can be opened.`);
     if (!res.body) return { text: await res.text(), url };
-    const reader = res.body.getReader();
-    const chunks: Uint8Array[] = [];
-    let total = 0;
-    try {
-      for (;;) {
-        const { done, value } = await reader.read();
-        if (done) break;
-        total += value.length;
-        if (total > maxBytes)
-          return fail(`it is larger than ${mib(maxBytes)}; scene files of up to that size can be opened.`);
-        chunks.push(value);
-      }
-    } finally {
-      reader.cancel().catch(() => {});
-    }
-    const bytes = new Uint8Array(total);
-    let at = 0;
-    for (const c of chunks) {
-      bytes.set(c, at);
-      at += c.length;
-    }
+    const bytes = await readCapped(res.body, maxBytes);
+    if (bytes === "too-large")
+      return fail(`it is larger than ${mib(maxBytes)}; scene files of up to that size can be opened.`);
     try {
       return { text: new TextDecoder("utf-8", { fatal: true }).decode(bytes), url };
     } catch {

@@ -6,6 +6,8 @@
 // never inflated whole), and the text is then validated by the core like any other scene.
 // docs/sharing.md documents the format and these limits.
 
+import { readCapped } from "../lib/readCapped";
+
 /** The fragment's key: `#scene=<data>`. */
 export const SCENE_FRAGMENT_KEY = "scene";
 
@@ -51,36 +53,11 @@ function fromBase64Url(s: string): Uint8Array | null {
   }
 }
 
-async function readAll(stream: ReadableStream<Uint8Array>, cap: number): Promise<Uint8Array | "too-large"> {
-  const reader = stream.getReader();
-  const chunks: Uint8Array[] = [];
-  let total = 0;
-  try {
-    for (;;) {
-      const { done, value } = await reader.read();
-      if (done) break;
-      total += value.length;
-      // Stops inflating as soon as the output passes the cap (the rest is never produced).
-      if (total > cap) return "too-large";
-      chunks.push(value);
-    }
-  } finally {
-    reader.cancel().catch(() => {});
-  }
-  const out = new Uint8Array(total);
-  let at = 0;
-  for (const c of chunks) {
-    out.set(c, at);
-    at += c.length;
-  }
-  return out;
-}
-
 /** The fragment data (without `#scene=`) for a scene text. */
 export async function encodeScene(text: string): Promise<string> {
   const bytes = new TextEncoder().encode(text);
   const stream = new Blob([bytes]).stream().pipeThrough(new CompressionStream(FORMAT));
-  const packed = await readAll(stream, Number.POSITIVE_INFINITY);
+  const packed = await readCapped(stream, Number.POSITIVE_INFINITY);
   return toBase64Url(packed as Uint8Array);
 }
 
@@ -100,7 +77,7 @@ export async function decodeScene(data: string, maxBytes = MAX_LINK_SCENE_BYTES)
   let out: Uint8Array | "too-large";
   try {
     const stream = new Blob([bytes as BlobPart]).stream().pipeThrough(new DecompressionStream(FORMAT));
-    out = await readAll(stream, maxBytes);
+    out = await readCapped(stream, maxBytes);
   } catch {
     return bad("is not deflate data: the link may have been cut short or changed.");
   }

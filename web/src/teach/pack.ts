@@ -6,6 +6,7 @@
 // thrown at the page: a broken lesson is withheld, a broken pack leaves the built-in lessons as they
 // are. The lessons' trees are checked by the core afterwards (packCheck.ts).
 
+import { readCapped } from "../lib/readCapped";
 import { checkMeta, type LessonProblem, problemText } from "./lessonCheck";
 import type { Lesson, LessonMeta, LessonScene, PackReport } from "./lessons";
 import { markdownParts } from "./markdown";
@@ -189,36 +190,23 @@ export async function fetchBytes(
       budget.take(buf.length, url);
       return buf;
     }
-    const reader = res.body.getReader();
-    const chunks: Uint8Array[] = [];
-    let n = 0;
-    for (;;) {
-      let r: ReadableStreamReadResult<Uint8Array>;
-      try {
-        r = await Promise.race([deadline, reader.read()]);
-      } catch {
-        void reader.cancel().catch(() => {});
-        throw new PackFetchError(
-          ctl.signal.aborted
-            ? `${url}: not finished within ${deadlineMs / 1000} s`
-            : `${url}: the download broke off`,
-        );
-      }
-      if (r.done) break;
-      n += r.value.length;
-      if (n > max) {
-        void reader.cancel().catch(() => {});
-        ctl.abort();
-        throw new PackFetchError(`${url}: more than the limit of ${kib(max)}`);
-      }
-      budget.take(r.value.length, url);
-      chunks.push(r.value);
+    let out: Uint8Array | "too-large";
+    try {
+      out = await readCapped(res.body, max, {
+        onChunk: (k) => budget.take(k, url),
+        race: (read) => Promise.race([deadline, read]),
+      });
+    } catch (e) {
+      if (e instanceof PackFetchError) throw e;
+      throw new PackFetchError(
+        ctl.signal.aborted
+          ? `${url}: not finished within ${deadlineMs / 1000} s`
+          : `${url}: the download broke off`,
+      );
     }
-    const out = new Uint8Array(n);
-    let at = 0;
-    for (const c of chunks) {
-      out.set(c, at);
-      at += c.length;
+    if (out === "too-large") {
+      ctl.abort();
+      throw new PackFetchError(`${url}: more than the limit of ${kib(max)}`);
     }
     return out;
   } finally {
