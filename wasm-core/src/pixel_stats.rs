@@ -205,9 +205,6 @@ pub fn stats_tile(
     counts
 }
 
-/// One row of a statistics render: its y, its RGBA8 and its statistics.
-type Row<'a> = (usize, (&'a mut [u8], &'a mut [PixelStats]));
-
 /// The statistics render of the whole image on `threads` threads (rows interleaved, as
 /// `render_image`): RGBA8, every pixel's statistics (row-major) and the rays cast.
 pub fn stats_image(
@@ -220,33 +217,11 @@ pub fn stats_image(
     let mut rgba = vec![0u8; (w * h * 4) as usize];
     let mut stats = vec![PixelStats::default(); (w * h) as usize];
     let threads = threads.clamp(1, h as usize);
-    let rows: Vec<Row> = rgba
+    let rows = rgba
         .chunks_mut((w * 4) as usize)
-        .zip(stats.chunks_mut(w as usize))
-        .enumerate()
-        .collect();
-    let mut buckets: Vec<Vec<Row>> = (0..threads).map(|_| Vec::new()).collect();
-    for (k, row) in rows.into_iter().enumerate() {
-        buckets[k % threads].push(row);
-    }
-    let mut total = RayCounts::default();
-    std::thread::scope(|s| {
-        let handles: Vec<_> = buckets
-            .into_iter()
-            .map(|bucket| {
-                s.spawn(move || {
-                    let mut counts = RayCounts::default();
-                    for (y, (px, st)) in bucket {
-                        let c = stats_tile(scene, opts, camera, (0, y as u32, w, 1), st, Some(px));
-                        counts.add(&c);
-                    }
-                    counts
-                })
-            })
-            .collect();
-        for hd in handles {
-            total.add(&hd.join().expect("statistics thread panicked"));
-        }
+        .zip(stats.chunks_mut(w as usize));
+    let total = crate::render::rows_on_threads(rows, threads, |y, (px, st)| {
+        stats_tile(scene, opts, camera, (0, y, w, 1), st, Some(px))
     });
     (rgba, stats, total)
 }

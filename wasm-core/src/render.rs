@@ -71,11 +71,27 @@ pub fn render_image(
         let counts = render_tile(scene, opts, camera, (0, 0, w, h), &mut pixels);
         return (pixels, counts);
     }
-    let mut rows: Vec<(usize, &mut [u8])> = pixels.chunks_mut(row_bytes).enumerate().collect();
-    let mut buckets: Vec<Vec<(usize, &mut [u8])>> = (0..threads).map(|_| Vec::new()).collect();
-    for (k, row) in rows.drain(..).enumerate() {
-        buckets[k % threads].push(row);
+    let total = rows_on_threads(pixels.chunks_mut(row_bytes), threads, |y, row| {
+        render_tile(scene, opts, camera, (0, y, w, 1), row)
+    });
+    (pixels, total)
+}
+
+/// Runs `row(y, item)` for each of `rows` (item k is row y = k) on `threads` threads, the rows
+/// interleaved (row k on thread k mod threads) so the threads share the expensive parts of an
+/// image evenly; the rays each row cast, summed. What `render_image` and the statistics render
+/// (`pixel_stats::stats_image`) both run on.
+pub fn rows_on_threads<T: Send>(
+    rows: impl Iterator<Item = T>,
+    threads: usize,
+    row: impl Fn(u32, T) -> RayCounts + Sync,
+) -> RayCounts {
+    let threads = threads.max(1);
+    let mut buckets: Vec<Vec<(u32, T)>> = (0..threads).map(|_| Vec::new()).collect();
+    for (k, item) in rows.enumerate() {
+        buckets[k % threads].push((k as u32, item));
     }
+    let row = &row;
     let mut total = RayCounts::default();
     std::thread::scope(|s| {
         let handles: Vec<_> = buckets
@@ -83,9 +99,8 @@ pub fn render_image(
             .map(|bucket| {
                 s.spawn(move || {
                     let mut counts = RayCounts::default();
-                    for (y, row) in bucket {
-                        let c = render_tile(scene, opts, camera, (0, y as u32, w, 1), row);
-                        counts.add(&c);
+                    for (y, item) in bucket {
+                        counts.add(&row(y, item));
                     }
                     counts
                 })
@@ -95,7 +110,7 @@ pub fn render_image(
             total.add(&hd.join().expect("render thread panicked"));
         }
     });
-    (pixels, total)
+    total
 }
 
 /// The ray tree of pixel (x, y), recorded from the same `get_color` the render uses, of at most
