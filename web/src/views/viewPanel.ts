@@ -258,7 +258,8 @@ export class ViewPanel {
   private hover(ev: PointerEvent, stack: HTMLElement): void {
     const s = this.stats;
     if (!s || this.layer.hidden) return;
-    const r = stack.getBoundingClientRect();
+    // The image's own box (the stack around it may be larger than the drawn image).
+    const r = (stack.querySelector("#image") ?? stack).getBoundingClientRect();
     const x = Math.floor(((ev.clientX - r.left) / r.width) * s.width);
     const y = Math.floor(((ev.clientY - r.top) / r.height) * s.height);
     if (x < 0 || y < 0 || x >= s.width || y >= s.height) return;
