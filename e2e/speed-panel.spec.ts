@@ -17,16 +17,36 @@ test("a reduced sweep completes, marks the Pareto front, and a click applies a s
   const pareto = page.locator("[data-testid=speed-point][data-pareto=true]");
   expect(await pareto.count()).toBeGreaterThanOrEqual(1);
   await expect(page.getByTestId("speed-pareto").locator("tbody tr")).toHaveCount(await pareto.count());
-  // a point on top (points can overlap) whose max_depth differs from the view's
+  // a point whose max_depth differs from the view's, as far from every other point as can be: points
+  // can overlap, and a hovered neighbour grows its stroke over a close one. The mouse leaves the plot
+  // first, so no point is hovered while the target is chosen.
   const current = await page.getByTestId("max-depth").inputValue();
   await page.getByTestId("speed-plot").scrollIntoViewIfNeeded();
+  await page.mouse.move(0, 0);
   const index = await page.getByTestId("speed-plot").evaluate((svg, cur) => {
-    for (const c of svg.querySelectorAll<SVGCircleElement>("circle[data-testid=speed-point]")) {
-      if (c.dataset.maxDepth === cur) continue;
+    const all = [...svg.querySelectorAll<SVGCircleElement>("circle[data-testid=speed-point]")];
+    const centre = (c: Element) => {
       const b = c.getBoundingClientRect();
-      if (document.elementFromPoint(b.x + b.width / 2, b.y + b.height / 2) === c) return c.dataset.index;
+      return { x: b.x + b.width / 2, y: b.y + b.height / 2 };
+    };
+    let best: string | null = null;
+    let bestGap = -1;
+    for (const c of all) {
+      if (c.dataset.maxDepth === cur) continue;
+      const p = centre(c);
+      if (document.elementFromPoint(p.x, p.y) !== c) continue;
+      let gap = Number.POSITIVE_INFINITY;
+      for (const o of all) {
+        if (o === c) continue;
+        const q = centre(o);
+        gap = Math.min(gap, Math.hypot(p.x - q.x, p.y - q.y));
+      }
+      if (gap > bestGap) {
+        bestGap = gap;
+        best = c.dataset.index ?? null;
+      }
     }
-    return null;
+    return best;
   }, current);
   expect(index, "a visible point with another max_depth").not.toBeNull();
   const target = page.locator(`[data-testid=speed-point][data-index="${index}"]`);
