@@ -41,6 +41,10 @@ test("a runaway scene does not stop the tab: the default lesson renders right af
   expect(await stubs.count()).toBeGreaterThan(0);
   await expect(stubs.first().locator(".node-row").first()).toContainText("ray budget spent (5,000 rays)");
   await expect(page.locator("#tree-status")).toContainText("5000 rays cast");
+  // A tree this large opens partly collapsed (a few hundred rows), and says so.
+  await expect(tree).toHaveAttribute("data-collapsed-from", /^\d+$/);
+  await expect(page.locator("#tree-status")).toContainText("start collapsed (Expand all shows them)");
+  expect(await tree.locator("[data-testid=ray-node] > .node-row:visible").count()).toBeLessThanOrEqual(300);
   console.log(`the runaway pixel's tree: ${await page.locator("#tree-status").textContent()}`);
   // The image really runs away: still rendering.
   await expect(image).toHaveAttribute("data-render-state", "rendering");

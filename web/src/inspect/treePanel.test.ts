@@ -1,7 +1,8 @@
 // @vitest-environment happy-dom
 import { describe, expect, it } from "vitest";
 import { settle, TEST_LESSON, testApp } from "../app/testApp";
-import { TreePanel } from "./treePanel";
+import { collapseLevel, LARGE_TREE_NODES, LARGE_TREE_ROWS, TreePanel } from "./treePanel";
+import type { FlatNode } from "./treeText";
 
 function dom() {
   document.body.innerHTML = `<section id="panel"><p id="status"></p><ul id="tree" role="tree"></ul>
@@ -74,5 +75,35 @@ describe("TreePanel", () => {
     expect(li?.classList.contains("hl")).toBe(true);
     const n = app.state.flat[1]?.node;
     expect(e.details.textContent).toContain(`${n?.kind}, depth ${n?.depth}`);
+  });
+});
+
+describe("collapseLevel (large trees open partly collapsed)", () => {
+  /** A complete binary tree of `levels` levels, as flat nodes (only `level` matters here). */
+  const binary = (levels: number) => {
+    const out: FlatNode[] = [];
+    const walk = (id: string, level: number) => {
+      out.push({ id, level } as FlatNode);
+      if (level < levels) for (const i of [0, 1]) walk(`${id}.${i}`, level + 1);
+    };
+    walk("0", 1);
+    return out;
+  };
+  it("a tree of up to LARGE_TREE_NODES nodes opens whole", () => {
+    expect(binary(9).length).toBeLessThanOrEqual(LARGE_TREE_NODES);
+    expect(collapseLevel(binary(9))).toBeNull();
+  });
+  it("a larger one shows whole levels of at most LARGE_TREE_ROWS rows", () => {
+    const flat = binary(13); // 8,191 nodes; levels 1–8 hold 255 rows, 1–9 hold 511
+    expect(collapseLevel(flat)).toBe(8);
+    const shown = flat.filter((f) => f.level <= 8).length;
+    expect(shown).toBeLessThanOrEqual(LARGE_TREE_ROWS);
+  });
+  it("always the root and its children, however wide", () => {
+    const wide = [
+      { id: "0", level: 1 },
+      ...Array.from({ length: 2000 }, (_, i) => ({ id: `0.${i}`, level: 2 })),
+    ];
+    expect(collapseLevel(wide as FlatNode[])).toBe(2);
   });
 });

@@ -141,6 +141,9 @@ export class TreePanel {
   private showStatus(st: Readonly<InspectState>): void {
     const { status } = this.e;
     status.textContent = st.tree ? treeHeader(st.tree, st.flat) : st.treeStatus;
+    const level = st.tree ? collapseLevel(st.flat) : null;
+    if (level !== null)
+      status.textContent += ` · a large tree: rays below level ${level} start collapsed (Expand all shows them)`;
     if (st.tree) {
       const c = castCounts(st.flat);
       status.dataset.cast = String(c.cast);
@@ -177,6 +180,12 @@ export class TreePanel {
       treeEl.dataset.traceMs = String(st.treeTrace.ms);
     }
     treeEl.dataset.pixel = `${t.pixel[0]},${t.pixel[1]}`;
+    const level = collapseLevel(st.flat);
+    if (level !== null) {
+      for (const li of treeEl.querySelectorAll<HTMLLIElement>("li[aria-expanded]"))
+        if (Number(li.getAttribute("aria-level")) >= level) li.setAttribute("aria-expanded", "false");
+      treeEl.dataset.collapsedFrom = String(level);
+    } else delete treeEl.dataset.collapsedFrom;
     this.arrange();
     this.details("0");
   }
@@ -389,6 +398,29 @@ export class TreePanel {
         return false;
     }
   }
+}
+
+/** Trees larger than this many nodes open partly collapsed: a 5,000-ray tree laid out whole takes
+ *  seconds on a slow machine and no one reads it row by row. */
+export const LARGE_TREE_NODES = 1000;
+/** How many rows a large tree shows at first, at most (whole levels). */
+export const LARGE_TREE_ROWS = 300;
+
+/** The aria-level from which a large tree's items start collapsed (their children hidden), chosen so
+ *  that the levels shown hold at most LARGE_TREE_ROWS rows (at least the root and its children);
+ *  null for a tree small enough to open whole. Levels count from 1 at the root, as aria-level does. */
+export function collapseLevel(flat: readonly FlatNode[]): number | null {
+  if (flat.length <= LARGE_TREE_NODES) return null;
+  const perLevel: number[] = [];
+  for (const f of flat) perLevel[f.level] = (perLevel[f.level] ?? 0) + 1;
+  let rows = perLevel[1] ?? 0;
+  let level = 1;
+  while (level + 1 < perLevel.length && rows + (perLevel[level + 1] ?? 0) <= LARGE_TREE_ROWS) {
+    level += 1;
+    rows += perLevel[level] ?? 0;
+  }
+  // items at `level` are shown; their children are not
+  return Math.max(level, 2);
 }
 
 function parentItem(li: Element): HTMLLIElement | null {
