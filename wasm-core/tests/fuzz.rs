@@ -14,6 +14,7 @@
 //! input, which is printed and written to `target/tmp/fuzz-failure.json`.
 
 mod fuzz_common;
+mod heap_common;
 
 use fuzz_common::gen::{self, Case};
 use fuzz_common::{run_case, Counting, SEED, SERIAL, STATS};

@@ -13,84 +13,19 @@ use raytree::scene::limits::{MAX_DISTANCE, MAX_POSITION_RATIO, MIN_SIZE};
 use raytree::scene::load;
 use raytree::validate;
 use serde_json::{json, Value};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::sync::Mutex;
 use std::time::Duration;
 
-struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-fn grew(n: usize) {
-    let now = LIVE.fetch_add(n, Relaxed) + n;
-    PEAK.fetch_max(now, Relaxed);
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let p = unsafe { System.alloc(l) };
-        if !p.is_null() {
-            grew(l.size());
-        }
-        p
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        let p = unsafe { System.alloc_zeroed(l) };
-        if !p.is_null() {
-            grew(l.size());
-        }
-        p
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) };
-        LIVE.fetch_sub(l.size(), Relaxed);
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-        let q = unsafe { System.realloc(p, l, new) };
-        if !q.is_null() {
-            if new >= l.size() {
-                grew(new - l.size());
-            } else {
-                LIVE.fetch_sub(l.size() - new, Relaxed);
-            }
-        }
-        q
-    }
-}
+mod heap_common;
+use heap_common::measure;
 
 #[global_allocator]
-static ALLOC: Counting = Counting;
+static ALLOC: heap_common::Counting = heap_common::Counting;
 
 static SERIAL: Mutex<()> = Mutex::new(());
 
 fn serial() -> std::sync::MutexGuard<'static, ()> {
     SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// CPU time of the calling thread (wall time where the kernel does not report it).
-fn thread_cpu() -> Option<Duration> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    Some(Duration::from_nanos(
-        s.split_whitespace().next()?.parse().ok()?,
-    ))
-}
-
-/// Runs `f`: its result, the peak heap it added and its CPU time.
-fn measure<T>(f: impl FnOnce() -> T) -> (T, usize, Duration) {
-    let base = LIVE.load(Relaxed);
-    PEAK.store(base, Relaxed);
-    let cpu0 = thread_cpu();
-    let t0 = std::time::Instant::now();
-    let out = f();
-    let wall = t0.elapsed();
-    let cpu = thread_cpu().zip(cpu0).map(|(b, a)| b.saturating_sub(a));
-    (
-        out,
-        PEAK.load(Relaxed).saturating_sub(base),
-        cpu.unwrap_or(wall),
-    )
 }
 
 const MIB: usize = 1 << 20;

@@ -6,14 +6,15 @@
 pub mod gen;
 pub mod json;
 
+pub use crate::heap_common::{cost, measure, Cost, Counting};
+
 use raytree::diagnostics::{Diagnostic, Report};
 use raytree::{validate, Session};
 use serde_json::Value;
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::io::Write;
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering::Relaxed};
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 use std::sync::{Mutex, Once};
 use std::time::{Duration, Instant};
 
@@ -96,55 +97,6 @@ fn known(seen: &AtomicU64) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The counting allocator
-
-pub struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-static OVER_CAP: AtomicBool = AtomicBool::new(false);
-
-fn grew(n: usize) {
-    let now = LIVE.fetch_add(n, Relaxed) + n;
-    PEAK.fetch_max(now, Relaxed);
-    if now > HARD_MEMORY_CAP && !OVER_CAP.swap(true, Relaxed) {
-        report_and_stop("the live heap passed the hard cap of 4 GiB");
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let p = unsafe { System.alloc(l) };
-        if !p.is_null() {
-            grew(l.size());
-        }
-        p
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        let p = unsafe { System.alloc_zeroed(l) };
-        if !p.is_null() {
-            grew(l.size());
-        }
-        p
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) };
-        LIVE.fetch_sub(l.size(), Relaxed);
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-        let q = unsafe { System.realloc(p, l, new) };
-        if !q.is_null() {
-            if new >= l.size() {
-                grew(new - l.size());
-            } else {
-                LIVE.fetch_sub(l.size() - new, Relaxed);
-            }
-        }
-        q
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
 // The input in flight: printed by the watchdog or the hard memory cap before the process stops
 
 static CURRENT: Mutex<String> = Mutex::new(String::new());
@@ -214,6 +166,9 @@ pub static SERIAL: Mutex<()> = Mutex::new(());
 pub fn setup() {
     install_panic_hook();
     start_watchdog();
+    crate::heap_common::set_hard_cap(HARD_MEMORY_CAP, |_| {
+        report_and_stop("the live heap passed the hard cap of 4 GiB")
+    });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -274,16 +229,9 @@ pub fn run_case(input: &gen::Input) -> Result<(), String> {
     }
     IN_CASE.with(|c| c.set(true));
     PANIC.with(|p| p.borrow_mut().take());
-    let cpu0 = thread_cpu();
-    let base = LIVE.load(Relaxed);
-    PEAK.store(base, Relaxed);
     CASE_STARTED_MS.store(now_ms(), Relaxed);
-    let t0 = Instant::now();
-    let run = std::panic::catch_unwind(|| core_run(input));
-    let wall = t0.elapsed();
+    let (run, Cost { peak, cpu, wall }) = cost(|| std::panic::catch_unwind(|| core_run(input)));
     CASE_STARTED_MS.store(0, Relaxed);
-    let peak = PEAK.load(Relaxed).saturating_sub(base);
-    let cpu = thread_cpu().zip(cpu0).map(|(b, a)| b.saturating_sub(a));
     IN_CASE.with(|c| c.set(false));
 
     let run = match run {
@@ -397,27 +345,6 @@ pub fn run_case(input: &gen::Input) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-/// Runs `f`, returning its result, the peak heap growth it caused and its CPU time (wall time
-/// where CPU time is not reported).
-pub fn measure<T>(f: impl FnOnce() -> T) -> (T, usize, Duration) {
-    let cpu0 = thread_cpu();
-    let base = LIVE.load(Relaxed);
-    PEAK.store(base, Relaxed);
-    let t0 = Instant::now();
-    let out = f();
-    let wall = t0.elapsed();
-    let peak = PEAK.load(Relaxed).saturating_sub(base);
-    let cpu = thread_cpu().zip(cpu0).map(|(b, a)| b.saturating_sub(a));
-    (out, peak, cpu.unwrap_or(wall))
-}
-
-/// CPU time of the calling thread, where the kernel reports it.
-fn thread_cpu() -> Option<Duration> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: u64 = s.split_whitespace().next()?.parse().ok()?;
-    Some(Duration::from_nanos(ns))
 }
 
 /// The per-pixel ray budget the fuzzer renders a loaded scene with: the scene's own, lowered
