@@ -15,8 +15,11 @@ export const OPTIONS_ERROR = '{"errors":[{"path":"max_depth","message":"must be 
 /** The text a fake's trap reports (as worker.ts's trapText). */
 export const TRAP_TEXT = "the wasm tracer trapped (RuntimeError: unreachable)";
 
-/** How a fake fails on a message: never answers it, traps on it, or raises an error event. */
-export type Fault = "hang" | "trap" | "crash";
+/**
+ * How a fake fails on a message: never answers it, traps on it, raises an error event, or answers
+ * it only after `delayMs` of (fake) time, like a costly tile.
+ */
+export type Fault = "hang" | "trap" | "crash" | { delayMs: number };
 
 export interface FakeWorkerOptions {
   /** Answer only on answer() instead of on its own. */
@@ -50,6 +53,8 @@ export class FakeTracerWorker implements WorkerLike {
   /** It trapped: like worker.ts, every later message fails without touching the "tracer". */
   broken = false;
   private scene = -1;
+  /** Slow messages whose delay has been started (answered when it ends). */
+  private readonly delayed = new WeakSet<ToWorker>();
   private readonly manual: boolean;
   private readonly opts: FakeWorkerOptions;
 
@@ -95,7 +100,15 @@ export class FakeTracerWorker implements WorkerLike {
     const first = this.queue[0];
     // One that could not start answers nothing (it reported that once).
     if (!first || this.terminated || this.hung || this.opts.startError !== undefined) return false;
-    const fault = this.broken ? null : (this.opts.fault?.(first) ?? null);
+    let fault = this.broken ? null : (this.opts.fault?.(first) ?? null);
+    if (typeof fault === "object" && fault !== null) {
+      if (!this.delayed.has(first)) {
+        this.delayed.add(first);
+        setTimeout(() => this.answer(), fault.delayMs);
+        return false;
+      }
+      fault = null;
+    }
     if (fault === "hang") {
       this.hung = true;
       return false;

@@ -1,7 +1,7 @@
 import { describe, expect, it } from "vitest";
 import { RenderPool, type RenderStats } from "./pool";
 import type { FromWorker, ToWorker, WorkerLike } from "./protocol";
-import { makeTiles, TileScheduler } from "./tiles";
+import { makeTiles, quarters, TileScheduler } from "./tiles";
 
 describe("makeTiles", () => {
   it("covers every pixel exactly once, for sizes that do and do not divide the image", () => {
@@ -237,5 +237,49 @@ describe("RenderPool", () => {
     const p = pool.load(1, "nope");
     w.reply({ type: "load-error", sceneId: 1, error: '{"ok":false}' });
     await expect(p).rejects.toThrow('{"ok":false}');
+  });
+});
+
+describe("splitting a tile (a tile that overran is retried as its quarters)", () => {
+  it("quarters cover exactly the tile's pixels, odd sizes and thin tiles included", () => {
+    for (const t of [
+      { x: 0, y: 0, w: 64, h: 64 },
+      { x: 5, y: 7, w: 13, h: 9 },
+      { x: 3, y: 2, w: 1, h: 5 },
+      { x: 0, y: 0, w: 1, h: 1 },
+    ]) {
+      const qs = quarters(t);
+      const seen = new Map<string, number>();
+      for (const q of qs)
+        for (let y = q.y; y < q.y + q.h; y++)
+          for (let x = q.x; x < q.x + q.w; x++) seen.set(`${x},${y}`, (seen.get(`${x},${y}`) ?? 0) + 1);
+      expect(seen.size).toBe(t.w * t.h);
+      expect([...seen.values()].every((n) => n === 1)).toBe(true);
+      for (const q of qs) {
+        expect(q.x >= t.x && q.y >= t.y && q.x + q.w <= t.x + t.w && q.y + q.h <= t.y + t.h).toBe(true);
+      }
+    }
+    expect(quarters({ x: 0, y: 0, w: 1, h: 1 })).toHaveLength(1);
+    expect(quarters({ x: 0, y: 0, w: 1, h: 4 })).toHaveLength(2);
+  });
+
+  it("the scheduler hands the parts out first, with fresh indices, and counts them in the total", () => {
+    const s = new TileScheduler();
+    const tiles = makeTiles(32, 32, 16);
+    const gen = s.start(tiles);
+    const a = s.next();
+    if (!a) throw new Error("no tile");
+    const parts = s.split(gen, a.tile, quarters(a.tile));
+    expect(parts?.map((p) => p.index)).toEqual([4, 5, 6, 7]);
+    expect(s.progress).toEqual({ done: 0, total: 7 });
+    expect(s.next()?.tile.index).toBe(4);
+    // a tile not in flight (or of another render) is not split
+    expect(s.split(gen, a.tile, quarters(a.tile))).toBeNull();
+    expect(s.split(gen + 1, tiles[1] as never, quarters(tiles[1] as never))).toBeNull();
+    let done = 0;
+    if (s.complete(gen, 4)) done++;
+    for (let b = s.next(); b; b = s.next()) if (s.complete(gen, b.tile.index)) done++;
+    expect(done).toBe(7);
+    expect(s.finished).toBe(true);
   });
 });

@@ -90,6 +90,22 @@ export class TileScheduler {
     this.queue.unshift(tile);
   }
 
+  /**
+   * Replaces a handed-out tile by `parts` (which must cover exactly its pixels), queued at the front
+   * in their order with fresh indices; the render's total grows to match. Returns the parts as
+   * queued, or null when the tile is not in flight in the current render (nothing changes then).
+   */
+  split(generation: number, tile: Tile, parts: readonly Omit<Tile, "index">[]): Tile[] | null {
+    if (generation !== this.gen || !this.inFlight.delete(tile.index)) return null;
+    let next = this.total;
+    for (const t of this.queue) next = Math.max(next, t.index + 1);
+    for (const i of this.inFlight) next = Math.max(next, i + 1);
+    const tiles = parts.map((p, k) => ({ ...p, index: next + k }));
+    this.queue.unshift(...tiles);
+    this.total += tiles.length - 1;
+    return tiles;
+  }
+
   get progress(): { done: number; total: number } {
     return { done: this.done, total: this.total };
   }
@@ -102,4 +118,28 @@ export class TileScheduler {
   get pending(): number {
     return this.queue.length;
   }
+}
+
+/**
+ * The quarters of a tile (halves rounded up first; a side of 1 is not halved), row-major; they
+ * cover exactly its pixels. A tile of one pixel is returned whole.
+ */
+export function quarters(t: Omit<Tile, "index">): Omit<Tile, "index">[] {
+  const w0 = Math.ceil(t.w / 2);
+  const h0 = Math.ceil(t.h / 2);
+  const cols =
+    t.w > 1
+      ? [
+          { x: t.x, w: w0 },
+          { x: t.x + w0, w: t.w - w0 },
+        ]
+      : [{ x: t.x, w: t.w }];
+  const rows =
+    t.h > 1
+      ? [
+          { y: t.y, h: h0 },
+          { y: t.y + h0, h: t.h - h0 },
+        ]
+      : [{ y: t.y, h: t.h }];
+  return rows.flatMap((r) => cols.map((c) => ({ x: c.x, y: r.y, w: c.w, h: r.h })));
 }

@@ -10,13 +10,13 @@
 // fresh worker from the pool's factory takes the slot. The fresh worker loads the old one's scene
 // first, gets back the loads and requests that were queued behind, and the lanes hand its tiles out
 // again. Only the message that was running is blamed: a load or request fails with the reason, a
-// tile is retried once and fails its run when it stops a second worker. A cancelled tile or an
+// tile that overran is retried as its quarters, and a tile fails its run when it stops a second worker. A cancelled tile or an
 // abandoned request that is still running after a grace period gets its worker replaced too, since
 // wasm cannot be interrupted and everything posted later would wait behind it.
 //
 // Error texts from workers are the core's, passed on untouched.
 import type { FromWorker, ToWorker, WorkerLike } from "./protocol";
-import { type Tile, TileScheduler } from "./tiles";
+import { quarters, type Tile, TileScheduler } from "./tiles";
 
 /** The tile messages a lane posts: an image tile, an epsilon-lab mask tile, a statistics tile. */
 export type TileKind = "tile" | "mask-tile" | "stats-tile";
@@ -63,6 +63,13 @@ export const DEFAULT_DEADLINES: Readonly<Deadlines> = {
 
 /** A tile that stops this many workers (traps or overruns) fails its run instead of being retried. */
 export const TILE_KILL_LIMIT = 2;
+/**
+ * A tile that overruns its deadline is retried as its four quarters (each with the whole deadline)
+ * instead of whole, once: a costly but finite tile then finishes on a machine a few times slower
+ * than the one the deadline was set on (a phone, a loaded laptop). A quarter that overruns counts
+ * as a kill, so a tile that hangs still fails its run after three overruns.
+ */
+export const SPLIT_ON_OVERRUN = true;
 
 /**
  * A slot whose workers die this many times in a row without answering anything gives up, and the
@@ -224,6 +231,8 @@ export class TileLane<K extends TileKind> {
   private readonly deadlineMs: number;
   /** Workers each tile of the current run has stopped, by tile index. */
   private readonly kills = new Map<number, number>();
+  /** Indices of the current run's tiles that are quarters of an overrun tile (not split again). */
+  private readonly splitParts = new Set<number>();
 
   constructor(
     private readonly host: LaneHost,
@@ -249,6 +258,7 @@ export class TileLane<K extends TileKind> {
   start(job: TileJob, handlers: TileRunHandlers<K>): number {
     const generation = this.scheduler.start(job.tiles);
     this.kills.clear();
+    this.splitParts.clear();
     const run = { job, handlers };
     this.run = run;
     this.host.staled();
@@ -270,6 +280,7 @@ export class TileLane<K extends TileKind> {
   cancel(): void {
     this.scheduler.cancel();
     this.kills.clear();
+    this.splitParts.clear();
     this.run = null;
     this.host.staled();
   }
@@ -337,10 +348,22 @@ export class TileLane<K extends TileKind> {
 
   /**
    * The worker running this tile died of it (`reason`: it overran, trapped or crashed): handed out
-   * again, unless it has now stopped TILE_KILL_LIMIT workers, which fails the run.
+   * again — as its quarters when it `overran` and is not itself a quarter (SPLIT_ON_OVERRUN) —,
+   * unless it has now stopped TILE_KILL_LIMIT workers, which fails the run.
    */
-  killed(job: TileEntry, reason: string): void {
-    if (!this.run || this.isStale(job)) return;
+  killed(job: TileEntry, reason: string, overran = false): void {
+    const run = this.run;
+    if (!run || this.isStale(job)) return;
+    const t = job.tile;
+    if (overran && SPLIT_ON_OVERRUN && !this.splitParts.has(t.index) && t.w * t.h > 1) {
+      const parts = this.scheduler.split(job.generation, t, quarters(t));
+      if (parts) {
+        for (const p of parts) this.splitParts.add(p.index);
+        const p = this.scheduler.progress;
+        run.handlers.progress?.(p.done, p.total);
+        return;
+      }
+    }
     const kills = (this.kills.get(job.tile.index) ?? 0) + 1;
     this.kills.set(job.tile.index, kills);
     if (kills < TILE_KILL_LIMIT) {
@@ -642,7 +665,7 @@ export class WorkerPool {
       if (this.make) this.replace(slot, null, "", false);
       return;
     }
-    this.replace(slot, head, `it ran longer than ${seconds(head.budget)}`, true);
+    this.replace(slot, head, `it ran longer than ${seconds(head.budget)}`, true, true);
   }
 
   /** A worker trapped, or raised an error event: the message it was running is at fault. */
@@ -656,7 +679,13 @@ export class WorkerPool {
    * Terminates the worker of `slot` and starts a fresh one from the factory. `culprit`: the message
    * the old worker died of (`reason` says how), or null when it was only abandoned or never started.
    */
-  private replace(slot: SlotRecord, culprit: Posted | null, reason: string, death: boolean): void {
+  private replace(
+    slot: SlotRecord,
+    culprit: Posted | null,
+    reason: string,
+    death: boolean,
+    overran = false,
+  ): void {
     const deaths = death ? slot.deaths + 1 : slot.deaths;
     if (!this.make) {
       this.giveUp(reason || this.startError);
@@ -708,7 +737,7 @@ export class WorkerPool {
         new Error(`The scene could not be loaded: ${reason}, so its worker was replaced.`),
       );
     } else if (job?.kind === "tile") {
-      job.lane.killed(job, reason);
+      job.lane.killed(job, reason, overran);
     } else if (job?.kind === "request" && !job.pending.abandoned) {
       this.pending.delete(job.requestId);
       job.pending.slot.requests -= 1;

@@ -44,15 +44,34 @@ const isTile = (msg: ToWorker, index?: number) =>
   msg.type === "tile" && (index === undefined || msg.tile.index === index);
 
 function recorder() {
-  const log = { tiles: [] as number[], errors: [] as string[], done: 0 };
+  const log = {
+    tiles: [] as number[],
+    rects: [] as Tile[],
+    progress: [] as [number, number][],
+    errors: [] as string[],
+    done: 0,
+  };
   const handlers: TileRunHandlers<"tile"> = {
-    tile: (r) => log.tiles.push(r.tile.index),
+    tile: (r) => {
+      log.tiles.push(r.tile.index);
+      log.rects.push(r.tile);
+    },
+    progress: (done, total) => log.progress.push([done, total]),
     done: () => {
       log.done += 1;
     },
     error: (e) => log.errors.push(e),
   };
   return { log, handlers };
+}
+
+/** Pixels of a width × height image no tile covered, and pixels covered more than once. */
+function coverage(rects: Tile[], width: number, height: number) {
+  const n = new Uint8Array(width * height);
+  for (const t of rects)
+    for (let y = t.y; y < t.y + t.h; y++)
+      for (let x = t.x; x < t.x + t.w; x++) n[y * width + x] = (n[y * width + x] ?? 0) + 1;
+  return { missing: n.filter((c) => c === 0).length, twice: n.filter((c) => c > 1).length };
 }
 
 const job = (tiles: Tile[]) => ({ sceneId: 1, options: "{}", camera: null, tiles });
@@ -103,29 +122,63 @@ describe("a broken worker is replaced and its tiles handed on", () => {
     expect(f.made.length).toBe(3);
     await settle();
     expect(r.log.done).toBe(1);
-    expect(r.log.tiles).toContain(0);
+    // retried as its four quarters (SPLIT_ON_OVERRUN), which cover exactly its pixels
+    expect(r.log.tiles).not.toContain(0);
+    expect(sorted(r.log.tiles)).toEqual([...Array.from({ length: 15 }, (_, i) => i + 1), 16, 17, 18, 19]);
+    expect(coverage(r.log.rects, 64, 64)).toEqual({ missing: 0, twice: 0 });
+    expect(r.log.progress.at(-1)).toEqual([19, 19]);
     expect(r.log.errors).toEqual([]);
   });
 
+  it("a costly tile's quarters get the whole deadline each; the frame completes", async () => {
+    // Tile 0 takes 1.5 deadlines whole; each quarter takes a quarter of that (the fake's "slow").
+    const first = makeTiles(64, 64, 16)[0] as Tile;
+    const f = factory(2, (_n, msg) =>
+      msg.type === "tile"
+        ? { delayMs: (1.5 * TILE_MS * msg.tile.w * msg.tile.h) / (first.w * first.h) }
+        : null,
+    );
+    const pool = await loadedPool(f);
+    const lane = pool.lane("tile");
+    const r = recorder();
+    lane.start(job([first]), r.handlers);
+    await vi.advanceTimersByTimeAsync(TILE_MS + 10);
+    expect(f.made.length).toBe(3); // the whole tile overran once
+    await vi.advanceTimersByTimeAsync(2 * TILE_MS);
+    await settle();
+    expect(r.log.errors).toEqual([]);
+    expect(r.log.done).toBe(1);
+    expect(r.log.rects.map((t) => `${t.x},${t.y} ${t.w}×${t.h}`).sort()).toEqual(
+      ["0,0 8×8", "0,8 8×8", "8,0 8×8", "8,8 8×8"]
+        .map((q) => q.replace(/^(\d+),(\d+)/, (_m, x, y) => `${first.x + Number(x)},${first.y + Number(y)}`))
+        .sort(),
+    );
+    expect(f.made.length).toBe(3);
+  });
+
   it("a tile that stops two workers in a row fails the run with a clear message", async () => {
-    const f = factory(2, (_n, msg) => (isTile(msg, 3) ? "hang" : null));
+    // Every tile holding tile 3's first pixel hangs: tile 3, then the quarter that holds it.
+    const t3 = makeTiles(64, 64, 16)[3] as Tile;
+    const holds = (t: Tile) => t.x <= t3.x && t3.x < t.x + t.w && t.y <= t3.y && t3.y < t.y + t.h;
+    const f = factory(2, (_n, msg) => (msg.type === "tile" && holds(msg.tile) ? "hang" : null));
     const pool = await loadedPool(f);
     const lane = pool.lane("tile");
     const r = recorder();
     lane.start(job(makeTiles(64, 64, 16)), r.handlers);
     await vi.advanceTimersByTimeAsync(TILE_MS + 10);
-    expect(r.log.errors).toEqual([]); // retried once on a fresh worker
+    expect(r.log.errors).toEqual([]); // retried as its quarters on a fresh worker
+    await vi.advanceTimersByTimeAsync(TILE_MS + 10);
+    expect(r.log.errors).toEqual([]); // the quarter that hangs, retried once more
     await vi.advanceTimersByTimeAsync(TILE_MS + 10);
     expect(r.log.errors.length).toBe(1);
-    expect(r.log.errors[0]).toMatch(
-      /^the tile at \d+,\d+ \(16×16 pixels\) stopped 2 tracer workers in a row/,
+    expect(r.log.errors[0]).toBe(
+      `the tile at ${t3.x},${t3.y} (8×8 pixels) stopped 2 tracer workers in a row (last: it ran longer than ${TILE_MS / 1000} s), so the render was stopped. The scene may be too costly at these settings: try a lower max_depth or a higher min_contribution.`,
     );
-    expect(r.log.errors[0]).toContain(`it ran longer than ${TILE_MS / 1000} s`);
     expect(r.log.done).toBe(0);
-    expect(f.made.length).toBe(4);
+    expect(f.made.length).toBe(5);
     // Nothing more happens: the run is over and the fresh workers are idle.
     await vi.advanceTimersByTimeAsync(10 * TILE_MS);
-    expect(f.made.length).toBe(4);
+    expect(f.made.length).toBe(5);
     expect(r.log.errors.length).toBe(1);
     // The pool still works.
     const again = recorder();
@@ -256,7 +309,7 @@ describe("cancelled and abandoned work does not block what comes next", () => {
     await vi.advanceTimersByTimeAsync(10 * GRACE_MS);
     expect(f.made.length).toBe(1);
     expect(w.terminated).toBe(false);
-    expect(a.log).toEqual({ tiles: [], errors: [], done: 0 });
+    expect(a.log).toMatchObject({ tiles: [], errors: [], done: 0 });
   });
 
   it("an abandoned request rejects at once; its worker is replaced after the grace period", async () => {
