@@ -10,9 +10,10 @@
 // fresh worker from the pool's factory takes the slot. The fresh worker loads the old one's scene
 // first, gets back the loads and requests that were queued behind, and the lanes hand its tiles out
 // again. Only the message that was running is blamed: a load or request fails with the reason, a
-// tile that overran is retried as its quarters, and a tile fails its run when it stops a second worker. A cancelled tile or an
-// abandoned request that is still running after a grace period gets its worker replaced too, since
-// wasm cannot be interrupted and everything posted later would wait behind it.
+// tile that overran is retried as its quarters, and a tile fails its run when it stops a second
+// worker. A cancelled tile or an abandoned request that is still running after a grace period gets
+// its worker replaced too, since wasm cannot be interrupted and everything posted later would wait
+// behind it.
 //
 // Error texts from workers are the core's, passed on untouched.
 import type { FromWorker, ToWorker, WorkerLike } from "./protocol";
