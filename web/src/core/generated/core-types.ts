@@ -1,4 +1,4 @@
-// Generated from the Rust types of wasm-core by src/core_types.rs: do not edit.
+// Generated from the Rust types of wasm-core by src/core_types/: do not edit.
 // Regenerate: cd wasm-core && RAYTREE_BLESS=1 cargo test --release --lib core_types
 
 // Numbers
