@@ -43,7 +43,7 @@ test("a runaway scene does not stop the tab: the default lesson renders right af
   await expect(page.locator("#tree-status")).toContainText("5000 rays cast");
   // A tree this large opens partly collapsed (a few hundred rows), and says so.
   await expect(tree).toHaveAttribute("data-collapsed-from", /^\d+$/);
-  await expect(page.locator("#tree-status")).toContainText("start collapsed (Expand all shows them)");
+  await expect(page.locator("#tree-status")).toContainText("start collapsed (open one to see below it");
   expect(await tree.locator("[data-testid=ray-node] > .node-row:visible").count()).toBeLessThanOrEqual(300);
   console.log(`the runaway pixel's tree: ${await page.locator("#tree-status").textContent()}`);
   // The image really runs away: still rendering.

@@ -1,7 +1,14 @@
 // @vitest-environment happy-dom
 import { describe, expect, it } from "vitest";
 import { settle, TEST_LESSON, testApp } from "../app/testApp";
-import { collapseLevel, LARGE_TREE_NODES, LARGE_TREE_ROWS, TreePanel } from "./treePanel";
+import {
+  collapseLevel,
+  EXPAND_ALL_ROWS,
+  LARGE_TREE_NODES,
+  LARGE_TREE_ROWS,
+  levelsWithin,
+  TreePanel,
+} from "./treePanel";
 import type { FlatNode } from "./treeText";
 
 function dom() {
@@ -98,6 +105,12 @@ describe("collapseLevel (large trees open partly collapsed)", () => {
     expect(collapseLevel(flat)).toBe(8);
     const shown = flat.filter((f) => f.level <= 8).length;
     expect(shown).toBeLessThanOrEqual(LARGE_TREE_ROWS);
+  });
+  it("Expand all opens whole levels up to EXPAND_ALL_ROWS rows (levelsWithin)", () => {
+    const flat = binary(13); // levels 1–9 hold 511 rows, 1–10 hold 1,023
+    expect(EXPAND_ALL_ROWS).toBe(1000);
+    expect(levelsWithin(flat, EXPAND_ALL_ROWS)).toBe(9);
+    expect(levelsWithin(binary(9), EXPAND_ALL_ROWS)).toBeNull();
   });
   it("always the root and its children, however wide", () => {
     const wide = [

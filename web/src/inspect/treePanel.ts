@@ -143,7 +143,7 @@ export class TreePanel {
     status.textContent = st.tree ? treeHeader(st.tree, st.flat) : st.treeStatus;
     const level = st.tree ? collapseLevel(st.flat) : null;
     if (level !== null)
-      status.textContent += ` · a large tree: rays below level ${level} start collapsed (Expand all shows them)`;
+      status.textContent += ` · a large tree: rays below level ${level} start collapsed (open one to see below it; Expand all opens ${EXPAND_ALL_ROWS.toLocaleString("en")} rows at most)`;
     if (st.tree) {
       const c = castCounts(st.flat);
       status.dataset.cast = String(c.cast);
@@ -260,6 +260,13 @@ export class TreePanel {
     contrib.textContent = percentText(share);
     contrib.title =
       "this ray's share of the pixel's colour: weight × colour ÷ the pixel's colour, largest channel";
+    if (f.level > INDENT_LEVELS) {
+      // past the last indented level (style.css): the row says how deep it is
+      const tag = document.createElement("span");
+      tag.className = "depth-tag";
+      tag.textContent = `depth ${n.depth}`;
+      main.append(tag);
+    }
     main.append(badge, swatch(n.color), document.createTextNode(text), contrib);
     if (n.hit?.self_hit) {
       const tag = document.createElement("span");
@@ -349,7 +356,14 @@ export class TreePanel {
       if (!treeEl.contains(ev.relatedTarget as Node | null)) this.app.setHighlight(null);
     });
     expandAll.addEventListener("click", () => {
-      for (const li of treeEl.querySelectorAll<HTMLLIElement>("li[aria-expanded]")) toggle(li, true);
+      // A large tree opens whole levels up to EXPAND_ALL_ROWS rows: laying out thousands of rows
+      // at once freezes the page for seconds (and no one reads them); a ray deeper down still
+      // opens by hand.
+      const level = levelsWithin(this.app.state.flat, EXPAND_ALL_ROWS);
+      for (const li of treeEl.querySelectorAll<HTMLLIElement>("li[aria-expanded]"))
+        toggle(li, level === null || Number(li.getAttribute("aria-level")) < level);
+      if (level === null) delete treeEl.dataset.collapsedFrom;
+      else treeEl.dataset.collapsedFrom = String(level);
     });
     collapseAll.addEventListener("click", () => {
       for (const li of treeEl.querySelectorAll<HTMLLIElement>("li[aria-expanded]"))
@@ -400,24 +414,35 @@ export class TreePanel {
   }
 }
 
+/** Tree levels (aria-level, the root is 1) whose rows are indented; style.css stops below them. */
+export const INDENT_LEVELS = 9;
+
 /** Trees larger than this many nodes open partly collapsed: a 5,000-ray tree laid out whole takes
  *  seconds on a slow machine and no one reads it row by row. */
 export const LARGE_TREE_NODES = 1000;
+/** "Expand all" shows at most this many rows (whole levels) of a larger tree. */
+export const EXPAND_ALL_ROWS = 1000;
 /** How many rows a large tree shows at first, at most (whole levels). */
 export const LARGE_TREE_ROWS = 300;
 
-/** The aria-level from which a large tree's items start collapsed (their children hidden), chosen so
- *  that the levels shown hold at most LARGE_TREE_ROWS rows (at least the root and its children);
- *  null for a tree small enough to open whole. Levels count from 1 at the root, as aria-level does. */
+/** The aria-level from which a large tree's items start collapsed (their children hidden): see
+ *  levelsWithin; null for a tree small enough to open whole. */
 export function collapseLevel(flat: readonly FlatNode[]): number | null {
-  if (flat.length <= LARGE_TREE_NODES) return null;
+  return flat.length <= LARGE_TREE_NODES ? null : levelsWithin(flat, LARGE_TREE_ROWS);
+}
+
+/** The aria-level from which items are to be collapsed so that the levels shown hold at most
+ *  `rows` rows (at least the root and its children); null when the whole tree fits. Levels count
+ *  from 1 at the root, as aria-level does. */
+export function levelsWithin(flat: readonly FlatNode[], rows: number): number | null {
+  if (flat.length <= rows) return null;
   const perLevel: number[] = [];
   for (const f of flat) perLevel[f.level] = (perLevel[f.level] ?? 0) + 1;
-  let rows = perLevel[1] ?? 0;
+  let shown = perLevel[1] ?? 0;
   let level = 1;
-  while (level + 1 < perLevel.length && rows + (perLevel[level + 1] ?? 0) <= LARGE_TREE_ROWS) {
+  while (level + 1 < perLevel.length && shown + (perLevel[level + 1] ?? 0) <= rows) {
     level += 1;
-    rows += perLevel[level] ?? 0;
+    shown += perLevel[level] ?? 0;
   }
   // items at `level` are shown; their children are not
   return Math.max(level, 2);
