@@ -145,6 +145,10 @@ for (const [name, w, h] of [
           ),
         );
         for (let i = 1; i < order.length; i++) expect(order[i]).toBeGreaterThan(order[i - 1] ?? 0);
+        // nothing of the page's own is drawn over the image: the view switch is in the panel's head
+        await expect(page.locator("#image-stack [data-testid=view-select]")).toHaveCount(0);
+        const sw = await box(page, "[data-testid=view-select]");
+        expect(sw.y + sw.height, `${id}: the view switch ends above the image`).toBeLessThanOrEqual(img.y);
       }
       // a tap on the image picks the pixel under the finger
       await page.locator("#image").scrollIntoViewIfNeeded();

@@ -144,11 +144,10 @@ new ProblemsPanel(app, $<HTMLDivElement>("scene-errors"));
 
 // The whole-image views: the view switch over the image (maps of the recursion at every pixel).
 const statsService = new StatsService(app.renderPool);
-const viewPanel = new ViewPanel(app, statsService, {
-  imageStack,
-  overlay,
-  tools: imageStack.parentElement?.querySelector<HTMLElement>(".panel-tools") ?? imageStack,
-});
+// The view switch goes with the image panel's tools in its head, never over the image itself.
+const imageTools = imageStack.closest(".image-panel")?.querySelector<HTMLElement>(".panel-head .panel-tools");
+if (!imageTools) throw new Error("index.html: the image panel has no .panel-head .panel-tools");
+const viewPanel = new ViewPanel(app, statsService, { imageStack, overlay, tools: imageTools });
 // The A/B comparison of two settings, down to the differing rays of the selected pixel.
 const abPanel = new AbPanel(app, statsService, treeEl);
 // Both under the image's figures (the rays by kind and the timing line come first).
