@@ -4,6 +4,7 @@ import { withSceneFragment } from "../edit/sceneLink";
 import { withParams } from "../labs/labState";
 import { serializeState, type UrlState } from "../lib/urlState";
 import { packParam, withPackParam } from "../teach/pack";
+import { PIN_FRAGMENT_KEY } from "../views/scenePin";
 
 const escapeAttr = (s: string) =>
   s.replace(/&/g, "&amp;").replace(/"/g, "&quot;").replace(/</g, "&lt;").replace(/>/g, "&gt;");
@@ -11,9 +12,14 @@ const escapeAttr = (s: string) =>
 /**
  * The embed page's URL for a state, next to the page at `pageHref` (its lesson pack and its
  * whole-image view and A/B setting, `view=`, `ab=`, `abmode=`, kept); `sceneData`: an edited
- * scene's #scene= data (edit/sceneLink.ts).
+ * scene's #scene= data (edit/sceneLink.ts); `pinData`: the A/B's pinned revision's #sceneb= data.
  */
-export function embedUrl(pageHref: string, state: UrlState, sceneData: string | null = null): string {
+export function embedUrl(
+  pageHref: string,
+  state: UrlState,
+  sceneData: string | null = null,
+  pinData: string | null = null,
+): string {
   let q = withPackParam(
     serializeState({ ...state, orbit: null, workers: null, presenter: false }),
     packParam(new URL(pageHref).search),
@@ -26,7 +32,9 @@ export function embedUrl(pageHref: string, state: UrlState, sceneData: string | 
     if (v !== null) views.push([k, v]);
   }
   if (views.length) q = withParams(q, views).replace(/%3A/g, ":");
-  return withSceneFragment(new URL(`embed.html${q}`, pageHref).href, sceneData);
+  return withSceneFragment(new URL(`embed.html${q}`, pageHref).href, sceneData, [
+    [PIN_FRAGMENT_KEY, pinData],
+  ]);
 }
 
 export function embedSnippet(
@@ -36,8 +44,9 @@ export function embedSnippet(
   height: number,
   title?: string,
   sceneData: string | null = null,
+  pinData: string | null = null,
 ): string {
   // room for the minimal stepper under the image
   const h = Math.round(height + 64);
-  return `<iframe src="${escapeAttr(embedUrl(pageHref, state, sceneData))}" width="${Math.round(width)}" height="${h}" style="border:0;max-width:100%" loading="lazy" title="${escapeAttr(`Ray Tree Lab: ${title ?? "ray tree"}`)}"></iframe>`;
+  return `<iframe src="${escapeAttr(embedUrl(pageHref, state, sceneData, pinData))}" width="${Math.round(width)}" height="${h}" style="border:0;max-width:100%" loading="lazy" title="${escapeAttr(`Ray Tree Lab: ${title ?? "ray tree"}`)}"></iframe>`;
 }

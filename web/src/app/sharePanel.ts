@@ -6,6 +6,8 @@
 
 import { encodeScene, MAX_LINK_CHARS, withSceneFragment } from "../edit/sceneLink";
 import { compositeCanvas, downloadPng, exportFileName } from "../lib/exportPng";
+import { PIN_FRAGMENT_KEY } from "../views/scenePin";
+import { isSceneAb } from "../views/viewState";
 import type { App } from "./app";
 import { embedSnippet, embedUrl } from "./embedCode";
 
@@ -39,19 +41,30 @@ export interface ShareLink {
   href: string;
   /** The link with the scene would have had this many characters (null: it fits, or no edit). */
   tooLong: number | null;
+  /** Set when the A/B's pinned revision (#sceneb=) had to be left out (the link keeps A's scene if it fits). */
+  pinLeftOut?: true;
 }
 
 /**
- * The link to a view: `base` (a URL without the scene) plus the edited scene's #scene= fragment when
- * there is one and the whole link fits in MAX_LINK_CHARS.
+ * The link to a view: `base` (a URL without the scene) plus the edited scene's #scene= fragment and
+ * the A/B comparison's pinned revision's #sceneb= (`pinData`, views/scenePin.ts) when there are
+ * some and the whole link fits in MAX_LINK_CHARS. Too long, the pin is left out first (the link's
+ * own view, A, matters most), then the scene.
  */
-export function linkWithScene(base: string, sceneData: string | null): ShareLink {
+export function linkWithScene(
+  base: string,
+  sceneData: string | null,
+  pinData: string | null = null,
+): ShareLink {
   const plain = withSceneFragment(base, null);
-  if (sceneData === null) return { href: plain, tooLong: null };
-  const full = withSceneFragment(base, sceneData);
-  return full.length <= MAX_LINK_CHARS
-    ? { href: full, tooLong: null }
-    : { href: plain, tooLong: full.length };
+  if (sceneData === null && pinData === null) return { href: plain, tooLong: null };
+  const full = withSceneFragment(base, sceneData, [[PIN_FRAGMENT_KEY, pinData]]);
+  if (full.length <= MAX_LINK_CHARS) return { href: full, tooLong: null };
+  if (pinData === null) return { href: plain, tooLong: full.length };
+  const withA = withSceneFragment(base, sceneData);
+  if (sceneData === null || withA.length <= MAX_LINK_CHARS)
+    return { href: withA, tooLong: full.length, pinLeftOut: true };
+  return { href: plain, tooLong: full.length, pinLeftOut: true };
 }
 
 export class SharePanel {
@@ -66,10 +79,15 @@ export class SharePanel {
     this.e = e;
     e.copyLink.addEventListener("click", async () => {
       const label = "Copy link to this view";
-      const link = linkWithScene(location.href, await this.sceneData());
+      const sceneData = await this.sceneData();
+      const link = linkWithScene(location.href, sceneData, await this.pinData());
       if (e.shareBox) e.shareBox.hidden = false;
       if (e.shareLink) e.shareLink.value = link.href;
-      this.note(link.tooLong, "link");
+      this.note(
+        link.tooLong,
+        "link",
+        link.pinLeftOut === true && (sceneData === null || link.href.includes("#scene=")),
+      );
       try {
         await navigator.clipboard.writeText(link.href);
         feedback(e.copyLink, link.tooLong ? "Link copied (without the scene)" : "Link copied", label);
@@ -87,21 +105,31 @@ export class SharePanel {
     btn?.addEventListener("click", async () => {
       const info = this.app.info;
       const data = await this.sceneData();
-      const fits = data === null || embedUrl(location.href, this.app.view, data).length <= MAX_LINK_CHARS;
+      const pin = await this.pinData();
+      const fits =
+        (data === null && pin === null) ||
+        embedUrl(location.href, this.app.view, data, pin).length <= MAX_LINK_CHARS;
+      // Too long with the pinned revision: the edited scene alone, if it fits.
+      const fitsA = data === null || embedUrl(location.href, this.app.view, data).length <= MAX_LINK_CHARS;
       const code = embedSnippet(
         location.href,
         this.app.view,
         info?.camera.width ?? 480,
         info?.camera.height ?? 360,
         this.app.state.lesson?.title,
-        fits ? data : null,
+        fits || fitsA ? data : null,
+        fits ? pin : null,
       );
       if (e.embedBox && e.embedCode) {
         e.embedBox.hidden = false;
         e.embedCode.value = code;
         e.embedCode.select();
       }
-      this.note(fits ? null : embedUrl(location.href, this.app.view, data).length, "embed code");
+      this.note(
+        fits ? null : embedUrl(location.href, this.app.view, data, pin).length,
+        "embed code",
+        !fits && fitsA && pin !== null,
+      );
       try {
         await navigator.clipboard.writeText(code);
         feedback(
@@ -125,9 +153,16 @@ export class SharePanel {
     return this.edited() ? encodeScene(this.app.state.sceneJson) : null;
   }
 
+  /** The A/B's pinned revision as #sceneb= data, when B is the pinned revision (ab=scene:pinned). */
+  private async pinData(): Promise<string | null> {
+    const v = this.app.state.views;
+    return isSceneAb(v.ab) && v.ab.value === "pinned" && v.pin ? encodeScene(v.pin.text) : null;
+  }
+
   /** Says the scene was left out of a link of `length` characters (null: clears the note), and
-   * downloads the scene file so it can be sent along. */
-  private note(length: number | null, what: "link" | "embed code"): void {
+   * downloads the scene file so it can be sent along. `pinOnly`: only the A/B's pinned revision
+   * was left out (the link keeps the edited scene); its file is downloaded instead. */
+  private note(length: number | null, what: "link" | "embed code", pinOnly = false): void {
     const box = this.e.shareNote;
     if (!box) return;
     if (length === null) {
@@ -137,6 +172,13 @@ export class SharePanel {
     }
     if (this.e.shareBox) this.e.shareBox.hidden = false;
     box.hidden = false;
+    if (pinOnly) {
+      const p = document.createElement("span");
+      p.textContent = `The pinned revision B is too large for the ${what} as well: with it the ${what} would be ${length.toLocaleString("en")} characters, and links carry up to ${MAX_LINK_CHARS.toLocaleString("en")}. The ${what} keeps the edited scene (A) without B; B's file was downloaded — send it along (open it, "Pin this scene as B", then open the link).`;
+      box.replaceChildren(p);
+      this.download(this.app.state.views.pin?.text ?? "", "pinned-b");
+      return;
+    }
     const p = document.createElement("span");
     p.textContent = `The edited scene is too large for a link: the ${what} would be ${length.toLocaleString("en")} characters, and links carry up to ${MAX_LINK_CHARS.toLocaleString("en")}. The ${what} opens the lesson's own scene; the scene file was downloaded — send it along (it opens with "Open scene file…" under Scene JSON, or host it and link it with ?scene=URL). `;
     const again = document.createElement("button");
@@ -149,11 +191,11 @@ export class SharePanel {
     this.download();
   }
 
-  /** Downloads the scene in view as a file. */
-  download(): void {
+  /** Downloads the scene in view (or `text`, named `<lesson>.<suffix>.scene.json`) as a file. */
+  download(text = this.app.state.sceneJson, suffix: string | null = null): void {
     const a = document.createElement("a");
-    a.href = URL.createObjectURL(new Blob([this.app.state.sceneJson], { type: "application/json" }));
-    a.download = `${this.app.view.lesson ?? "scene"}.scene.json`;
+    a.href = URL.createObjectURL(new Blob([text], { type: "application/json" }));
+    a.download = `${this.app.view.lesson ?? "scene"}${suffix ? `.${suffix}` : ""}.scene.json`;
     document.body.append(a);
     a.click();
     a.remove();

@@ -65,9 +65,17 @@ export type DecodedScene = { text: string } | { error: string };
 
 const kb = (n: number) => `${Math.round(n / 1024).toLocaleString("en")} KB`;
 
-/** The scene text in fragment data, or why it cannot be read. */
-export async function decodeScene(data: string, maxBytes = MAX_LINK_SCENE_BYTES): Promise<DecodedScene> {
-  const bad = (why: string) => ({ error: `The scene in this link (#scene=) ${why}` });
+/**
+ * The scene text in fragment data, or why it cannot be read. `what` names the field in the errors
+ * (another field of the same format, e.g. the A/B comparison's pinned revision `#sceneb=`, is read
+ * under the same limits).
+ */
+export async function decodeScene(
+  data: string,
+  maxBytes = MAX_LINK_SCENE_BYTES,
+  what = `The scene in this link (#${SCENE_FRAGMENT_KEY}=)`,
+): Promise<DecodedScene> {
+  const bad = (why: string) => ({ error: `${what} ${why}` });
   if (data.length > MAX_FRAGMENT_CHARS)
     return bad(
       `is ${data.length.toLocaleString("en")} characters long; links may carry up to ${MAX_FRAGMENT_CHARS.toLocaleString("en")}.`,
@@ -92,17 +100,44 @@ export async function decodeScene(data: string, maxBytes = MAX_LINK_SCENE_BYTES)
 
 /** The `#scene=` data of a location hash, or null when it has none. */
 export function sceneFragment(hash: string): string | null {
+  return fragmentField(hash, SCENE_FRAGMENT_KEY);
+}
+
+/** The data of field `key` in a location hash (`#a=…&b=…`), or null when it has none. */
+export function fragmentField(hash: string, key: string): string | null {
   const h = hash.startsWith("#") ? hash.slice(1) : hash;
   for (const part of h.split("&")) {
     const eq = part.indexOf("=");
-    if (eq > 0 && part.slice(0, eq) === SCENE_FRAGMENT_KEY) return part.slice(eq + 1);
+    if (eq > 0 && part.slice(0, eq) === key) return part.slice(eq + 1);
   }
   return null;
 }
 
-/** `href` with its fragment replaced by `#scene=<data>` (or removed, with null). */
-export function withSceneFragment(href: string, data: string | null): string {
+/**
+ * A location hash with field `key` set to `data` (or removed, with null), the other fields kept in
+ * their order; "" when no field is left.
+ */
+export function withFragmentField(hash: string, key: string, data: string | null): string {
+  const h = hash.startsWith("#") ? hash.slice(1) : hash;
+  const parts = h.split("&").filter((p) => p !== "" && p.slice(0, p.indexOf("=")) !== key);
+  if (data !== null) parts.push(`${key}=${data}`);
+  return parts.length ? `#${parts.join("&")}` : "";
+}
+
+/**
+ * `href` with its fragment replaced by `#scene=<data>` (or removed, with null). `extra`: further
+ * fields of the same format after it (the A/B comparison's pinned revision, `sceneb`), each left
+ * out when its data is null.
+ */
+export function withSceneFragment(
+  href: string,
+  data: string | null,
+  extra: readonly (readonly [string, string | null])[] = [],
+): string {
   const u = new URL(href);
-  u.hash = data === null ? "" : `${SCENE_FRAGMENT_KEY}=${data}`;
+  const parts = [[SCENE_FRAGMENT_KEY, data] as const, ...extra]
+    .filter(([, d]) => d !== null)
+    .map(([k, d]) => `${k}=${d}`);
+  u.hash = parts.join("&");
   return u.href;
 }

@@ -1,26 +1,46 @@
 // The A/B comparison: the main view's settings (A) against the same scene with one setting changed
-// (B: any tracer option or term switch, ab=OPTION:VALUE in the link). A and B side by side or under
+// (B: any tracer option or term switch, ab=OPTION:VALUE in the link), or against a second revision
+// of the scene with the same settings (ab=scene:original, the lesson's own scene, or
+// ab=scene:pinned, the revision kept with "Pin this scene as B" while A is edited further; B's scene
+// renders in workers of its own, sceneB.ts, and travels in a link as #sceneb=, scenePin.ts). Two
+// revisions whose images differ in size are shown side by side but not compared pixel by pixel;
+// differing cameras of the same size are compared and said to differ. A and B side by side or under
 // a swipe divider, and the difference view: the pixels whose 8-bit values differ by more than one
 // level, their count and share, the largest difference. Clicking a pixel selects it as usual; its B
 // tree is traced by the core and shown beside A's, and both trees' rays are marked by the tree diff
 // (data-diff = only-a, only-b or changed), computed from the two tree JSONs.
 //
 // Hooks: [data-testid=ab-setting] (B's OPTION:VALUE; a text box with suggestions), ab-mode
-// (side, swipe, diff), ab-diff-count (the number of differing pixels; data-share, data-largest),
-// ab-image-a / ab-image-b / ab-image-diff, ab-swipe, ab-tree-b; the panel's data-state is idle,
-// rendering, done or error.
+// (side, swipe, diff), ab-diff-count (the number of differing pixels; data-share, data-largest;
+// data-comparable="false" and no number when two revisions' images differ in size), ab-image-a /
+// ab-image-b / ab-image-diff, ab-swipe, ab-tree-b, ab-pin (and the editor's scene-pin: "Pin this
+// scene as B"), ab-pin-status, ab-camera-note; the panel's data-state is idle, rendering, done or
+// error.
 
 import { errorLines } from "../core/errors";
-import { type RayTree, TERM_NAMES } from "../core/types";
-import { optionsOf } from "../inspect/host";
+import { type RayTree, TERM_NAMES, type ValidationResult } from "../core/types";
+import { withFragmentField } from "../edit/sceneLink";
+import { type LoadedScene, optionsOf } from "../inspect/host";
 import { flatten } from "../inspect/treeText";
 import { el } from "../lib/dom";
+import { RenderPool } from "../render/pool";
 import { compareImages, differenceRgba } from "./abDiff";
 import type { ViewsHost } from "./host";
+import { compareCameras, SceneB } from "./sceneB";
+import { loadPin, PIN_FRAGMENT_KEY, pinFromLink, pinLabel, type ScenePin, savePin } from "./scenePin";
 import type { StatsImage } from "./stats";
 import type { StatsService } from "./statsRender";
 import { diffTrees } from "./treeDiff";
-import { AB_MODES, type AbMode, abText, optionsB, parseAb } from "./viewState";
+import {
+  AB_MODES,
+  type AbMode,
+  type AbSetting,
+  abText,
+  isSceneAb,
+  optionsB,
+  parseAb,
+  type SceneRevision,
+} from "./viewState";
 import "./views.css";
 
 const SUGGESTIONS = [
@@ -33,7 +53,17 @@ const SUGGESTIONS = [
   "offset:robust",
   "offset:none",
   ...TERM_NAMES.map((t) => `${t}:off`),
+  "scene:original",
+  "scene:pinned",
 ];
+
+const REVISION_LABELS: Readonly<Record<SceneRevision, string>> = {
+  original: "the lesson's original scene",
+  pinned: "the pinned revision",
+};
+
+/** What B is when it is a scene revision: its text, or why there is none yet. */
+type RevisionB = { text: string; label: string } | { missing: string };
 
 const MODE_LABELS: Readonly<Record<AbMode, string>> = {
   side: "side by side",
@@ -56,15 +86,29 @@ export class AbPanel {
   private readonly trees: HTMLElement;
   private readonly treeB: HTMLUListElement;
   private readonly treeBStatus: HTMLElement;
+  private readonly cameraNote: HTMLElement;
+  private readonly pinStatus: HTMLElement;
+  private readonly pinButtons: HTMLButtonElement[] = [];
   private seq = 0;
   private treeSeq = 0;
+  /** B's scene for ab=scene:…, in workers of its own (made on first use). */
+  private readonly sceneB: SceneB;
+  /** Whether B's image can be compared with A's pixel by pixel (false: the sizes differ). */
+  private comparable = true;
+  /** The link's pinned revision: being read, or why it was refused. */
+  private linkPin: "reading" | { error: string } | null = null;
 
   constructor(
     private readonly app: ViewsHost,
     private readonly service: StatsService,
     /** The main tree panel's list (A's rays get their data-diff there). */
     private readonly treeA: HTMLElement,
+    /** Where pinned revisions are kept per lesson (null: only in the page). */
+    private readonly storage: Storage | null = null,
   ) {
+    this.sceneB = new SceneB(
+      () => new RenderPool({ size: Math.max(1, Math.min(4, app.workerCount)), make: () => app.makeWorker() }),
+    );
     const list = el(
       "datalist",
       { id: "ab-suggestions" },
@@ -77,7 +121,8 @@ export class AbPanel {
       placeholder: "e.g. max_depth:1",
       spellcheck: "false",
       autocomplete: "off",
-      "aria-label": "Setting B: OPTION:VALUE, e.g. max_depth:1, offset:fixed, shadows:off",
+      "aria-label":
+        "Setting B: OPTION:VALUE, e.g. max_depth:1, offset:fixed, shadows:off, or scene:original, scene:pinned",
     });
     this.input.addEventListener("input", () => this.fromInput(false));
     this.input.addEventListener("change", () => this.fromInput(true));
@@ -92,6 +137,9 @@ export class AbPanel {
     this.problem = el("p", { class: "options-error", role: "alert" });
     this.problem.hidden = true;
     this.summary = el("p", { class: "ab-summary", "data-testid": "ab-summary" });
+    this.cameraNote = el("p", { class: "ab-camera-note", "data-testid": "ab-camera-note", role: "status" });
+    this.cameraNote.hidden = true;
+    this.pinStatus = el("span", { class: "hint", "data-testid": "ab-pin-status" });
     this.count = el("output", { "data-testid": "ab-diff-count" });
 
     this.canvasA = el("canvas", { "data-testid": "ab-image-a", class: "ab-a" });
@@ -145,9 +193,12 @@ export class AbPanel {
         list,
         clear,
         el("label", {}, "show ", this.mode),
+        this.pinButton("ab-pin"),
+        this.pinStatus,
       ),
       this.problem,
       this.summary,
+      this.cameraNote,
       el(
         "p",
         { class: "ab-count" },
@@ -179,7 +230,137 @@ export class AbPanel {
       (st) => st.tree,
       () => this.traceB(),
     );
+    // A pin belongs to its lesson: another lesson brings its own stored pin (or none).
+    s.watch(
+      (st) => st.lesson,
+      () => this.followLesson(),
+    );
+    s.watch(
+      (st) => st.views.pin,
+      () => {
+        this.showPin();
+        if (this.app.state.views.ab?.option === "scene") this.update();
+      },
+    );
+    this.followLesson();
     this.update();
+  }
+
+  /**
+   * A "Pin this scene as B" button (the panel has one; the scene editor gets another): keeps the
+   * scene in use as B (ab=scene:pinned) while A goes on being edited.
+   */
+  pinButton(testid: string): HTMLButtonElement {
+    const b = el(
+      "button",
+      {
+        type: "button",
+        class: "small",
+        "data-testid": testid,
+        title: "Keep the scene as it is now as B, then go on editing A: the A/B compares the two revisions",
+      },
+      "Pin this scene as B",
+    );
+    b.addEventListener("click", () => this.pin());
+    this.pinButtons.push(b);
+    this.showPin();
+    return b;
+  }
+
+  /** Pins the scene in use as B and compares with it. */
+  pin(): void {
+    const st = this.app.state;
+    if (!st.scene || st.sceneJson === "") return;
+    const pin: ScenePin = {
+      text: st.sceneJson,
+      lessonId: st.lesson?.id ?? null,
+      from: "pin",
+      at: Date.now(),
+    };
+    const kept = pin.lessonId === null || savePin(this.storage, pin.lessonId, pin);
+    this.dropLinkPin();
+    this.app.setViews({ pin, ab: { option: "scene", value: "pinned" } });
+    this.input.value = "scene:pinned";
+    this.problem.hidden = true;
+    if (!kept) this.pinStatus.textContent += " (too large to keep in this browser: a reload forgets it)";
+  }
+
+  /**
+   * Reads the pinned revision a link carries (`#sceneb=`), checked by `validate` (the core's
+   * validator) before it is used; a refused one is reported with its reason. The link's pin is used
+   * for `lessonId` without replacing the pin stored for it.
+   */
+  async adoptLinkPin(
+    hash: string,
+    lessonId: string | null,
+    validate: (text: string) => Promise<ValidationResult>,
+  ): Promise<void> {
+    if (!hash.includes(`${PIN_FRAGMENT_KEY}=`)) return;
+    this.linkPin = "reading";
+    this.update();
+    const r = await pinFromLink(hash, validate);
+    if (r === null) {
+      this.linkPin = null;
+      return;
+    }
+    if ("error" in r) {
+      this.linkPin = r;
+      this.app.addUrlProblem(r.error);
+      this.dropLinkPin();
+      this.update();
+      return;
+    }
+    this.linkPin = null;
+    const now = this.app.state.lesson?.id ?? lessonId;
+    if (now !== lessonId) return;
+    this.app.setViews({ pin: { text: r.text, lessonId, from: "link", at: 0 } });
+  }
+
+  /** The stored pin of the lesson in view, unless the pin in use is already that lesson's. */
+  private followLesson(): void {
+    const lesson = this.app.state.lesson;
+    const pin = this.app.state.views.pin;
+    if (!lesson) return;
+    if (pin && pin.lessonId === lesson.id) return;
+    if (pin?.from === "link") this.dropLinkPin();
+    const stored = loadPin(this.storage, lesson.id);
+    if (stored !== pin) this.app.setViews({ pin: stored });
+    this.showPin();
+  }
+
+  /** Takes the link's #sceneb= out of the address bar (its pin is no longer the one in use). */
+  private dropLinkPin(): void {
+    if (!location.hash.includes(`${PIN_FRAGMENT_KEY}=`)) return;
+    const hash = withFragmentField(location.hash, PIN_FRAGMENT_KEY, null);
+    history.replaceState(null, "", `${location.pathname}${location.search}${hash}`);
+  }
+
+  private showPin(): void {
+    const pin = this.app.state.views.pin;
+    this.pinStatus.textContent = pin
+      ? `B can be ${pinLabel(pin)} (${pin.text.length.toLocaleString("en")} characters): scene:pinned`
+      : "";
+    const ready = this.app.state.scene !== null;
+    for (const b of this.pinButtons) b.disabled = !ready;
+  }
+
+  /** B's scene text for a scene revision, or why there is none. */
+  private revision(value: SceneRevision): RevisionB {
+    const st = this.app.state;
+    if (value === "original") {
+      const text = st.lesson?.sceneJson;
+      return text
+        ? { text, label: REVISION_LABELS.original }
+        : { missing: "There is no lesson scene to compare with." };
+    }
+    const pin = st.views.pin;
+    if (pin) return { text: pin.text, label: pinLabel(pin) };
+    if (this.linkPin === "reading") return { missing: "Reading the pinned revision from the link…" };
+    if (this.linkPin) return { missing: `${this.linkPin.error} B has no pinned revision to show.` };
+    return {
+      missing:
+        'No revision is pinned for this lesson yet: press "Pin this scene as B" (here or under Scene JSON), then edit the scene; A/B then compares the edit with the pinned revision.',
+    };
   }
 
   private fromInput(final: boolean): void {
@@ -220,6 +401,14 @@ export class AbPanel {
       this.markA(null);
       return;
     }
+    this.showPin();
+    this.cameraNote.hidden = true;
+    this.comparable = true;
+    delete this.count.dataset.comparable;
+    if (isSceneAb(ab)) {
+      this.updateRevision(ab.value, scene, seq);
+      return;
+    }
     this.root.dataset.state = "rendering";
     this.count.textContent = "…";
     const cam = scene.info.camera;
@@ -242,17 +431,89 @@ export class AbPanel {
     );
   }
 
+  /**
+   * A/B of two scene revisions with A's settings: A's statistics render on the image's workers, B's
+   * on B's own; their cameras compared first (a different image size is shown, not compared).
+   */
+  private updateRevision(value: SceneRevision, scene: LoadedScene, seq: number): void {
+    const rev = this.revision(value);
+    if ("missing" in rev) {
+      this.root.dataset.state = this.linkPin && this.linkPin !== "reading" ? "error" : "idle";
+      this.images.hidden = true;
+      this.trees.hidden = true;
+      this.count.textContent = "";
+      this.summary.textContent = rev.missing;
+      this.markA(null);
+      return;
+    }
+    this.root.dataset.state = "rendering";
+    this.count.textContent = "…";
+    const st = this.app.state;
+    const aName = st.customScene ? "the edited scene" : st.preset ? st.preset.title : "the lesson's scene";
+    const same = rev.text === st.sceneJson;
+    this.summary.textContent = `A: ${aName} · B: ${rev.label}, with the same settings${same ? " — the same text as A: edit the scene (Scene JSON) to see what the edit changes" : ""}`;
+    const options = JSON.stringify(this.app.options());
+    const camA = scene.info.camera;
+    this.sceneB
+      .load(rev.text)
+      .then(
+        (b) => {
+          if (seq !== this.seq) return;
+          const cmp = compareCameras(camA, b.info.camera);
+          this.comparable = !cmp.size;
+          if (cmp.size) {
+            this.cameraNote.textContent = `A's image is ${camA.width}×${camA.height} pixels and B's ${b.info.camera.width}×${b.info.camera.height}: the two revisions' cameras make images of different sizes, so their pixels are not compared (no difference count, no tree diff). Both images are shown side by side.`;
+            this.cameraNote.hidden = false;
+          } else if (cmp.fields.length) {
+            this.cameraNote.textContent = `The two revisions' cameras differ (${cmp.fields.map((f) => `camera.${f}`).join(", ")}): a pixel of B looks along another ray than the same pixel of A, so the difference also counts the change of view.`;
+            this.cameraNote.hidden = false;
+          }
+          const runB = { sceneId: b.id, options, width: b.info.camera.width, height: b.info.camera.height };
+          const runA = { sceneId: scene.id, options, width: camA.width, height: camA.height };
+          return Promise.all([this.service.get(runA), this.sceneB.stats(runB)]).then(([sa, sb]) => {
+            if (seq !== this.seq) return;
+            this.show(sa, sb);
+            this.traceB();
+          });
+        },
+        (e: Error) => {
+          if (seq !== this.seq || e.message === "cancelled") return;
+          throw new Error(`B (${rev.label}) could not be loaded: ${errorLines(e.message).errors.join("; ")}`);
+        },
+      )
+      .catch((e: Error) => {
+        if (seq !== this.seq || e.message === "cancelled") return;
+        this.root.dataset.state = "error";
+        this.count.textContent = "";
+        this.problem.textContent = e.message.startsWith("B (")
+          ? e.message
+          : `B could not be rendered: ${errorLines(e.message).errors.join("; ")}`;
+        this.problem.hidden = false;
+      });
+  }
+
   private show(a: StatsImage, b: StatsImage): void {
     const ra = a.imageRgba();
     const rb = b.imageRgba();
-    const paint = (c: HTMLCanvasElement, rgba: Uint8ClampedArray<ArrayBuffer>) => {
-      c.width = a.width;
-      c.height = a.height;
-      c.getContext("2d")?.putImageData(new ImageData(rgba, a.width, a.height), 0, 0);
+    const paint = (c: HTMLCanvasElement, rgba: Uint8ClampedArray<ArrayBuffer>, s: StatsImage) => {
+      c.width = s.width;
+      c.height = s.height;
+      c.getContext("2d")?.putImageData(new ImageData(rgba, s.width, s.height), 0, 0);
     };
-    paint(this.canvasA, ra);
-    paint(this.canvasB, rb);
-    paint(this.canvasDiff, differenceRgba(ra, rb, a.pixels));
+    paint(this.canvasA, ra, a);
+    paint(this.canvasB, rb, b);
+    if (!this.comparable) {
+      this.count.textContent = "";
+      this.count.dataset.comparable = "false";
+      for (const k of ["share", "largest", "pixels"]) delete this.count.dataset[k];
+      const detail = this.root.querySelector<HTMLElement>("[data-testid=ab-diff-detail]");
+      if (detail) detail.textContent = " (not compared: the images differ in size)";
+      this.images.hidden = false;
+      this.layout();
+      this.root.dataset.state = "done";
+      return;
+    }
+    paint(this.canvasDiff, differenceRgba(ra, rb, a.pixels), a);
     const d = compareImages(ra, rb, a.pixels);
     const share = d.pixels ? d.count / d.pixels : 0;
     this.count.textContent = String(d.count);
@@ -269,8 +530,9 @@ export class AbPanel {
 
   /** Side by side, swipe (B over A, clipped at the divider) or the difference view. */
   private layout(): void {
-    const mode = this.app.state.views.abMode;
-    this.mode.value = mode;
+    // Images of different sizes (two revisions' cameras) can only be shown side by side.
+    const mode = this.comparable ? this.app.state.views.abMode : "side";
+    this.mode.value = this.app.state.views.abMode;
     this.root.dataset.mode = mode;
     const fig = (c: HTMLCanvasElement, caption: string) => el("figure", {}, c, el("figcaption", {}, caption));
     this.canvasB.style.clipPath = "";
@@ -315,7 +577,7 @@ export class AbPanel {
     this.trees.hidden = false;
     this.treeBStatus.textContent = "tracing B…";
     const [x, y] = treeA.pixel;
-    this.app.traceWith(JSON.stringify(optionsB(this.app.options(), ab)), x, y).then(
+    this.traceTreeB(ab, x, y).then(
       (treeB) => {
         if (seq !== this.treeSeq || this.app.state.tree !== treeA) return;
         this.showTrees(treeA, treeB);
@@ -325,6 +587,25 @@ export class AbPanel {
         this.treeBStatus.textContent = `B's tree could not be traced: ${errorLines(e.message).errors.join("; ")}`;
       },
     );
+  }
+
+  /**
+   * B's tree of pixel (x, y): A's scene with B's setting on the click tracer, or B's scene revision
+   * with A's settings on B's own workers.
+   */
+  private async traceTreeB(ab: AbSetting, x: number, y: number): Promise<RayTree> {
+    const options = JSON.stringify(optionsB(this.app.options(), ab));
+    if (!isSceneAb(ab)) return this.app.traceWith(options, x, y);
+    const rev = this.revision(ab.value);
+    if ("missing" in rev) throw new Error(rev.missing);
+    const b = await this.sceneB.load(rev.text);
+    const cam = b.info.camera;
+    const a = this.app.info?.camera;
+    if (a && (a.width !== cam.width || a.height !== cam.height))
+      throw new Error(
+        `the two revisions' images differ in size (${a.width}×${a.height} and ${cam.width}×${cam.height}), so pixel ${x},${y} has no counterpart in B`,
+      );
+    return JSON.parse(await this.sceneB.trace(b.id, options, x, y)) as RayTree;
   }
 
   private showTrees(a: RayTree, b: RayTree): void {

@@ -6,7 +6,7 @@ import type { RenderPool } from "../render/pool";
 import { compareImages, differenceRgba } from "./abDiff";
 import { css, STOP_CLASSES, STOP_COLOURS, STOP_LABELS, viridisGradient } from "./colourScale";
 import { MAP_INFO, type MapName } from "./stats";
-import { renderStats } from "./statsRender";
+import { renderStats, type StatsRun } from "./statsRender";
 import "./views.css";
 
 /** Renders map `view` of scene `sceneId` and shows it over `overlay`'s stack, with a legend after `stack`. */
@@ -57,13 +57,16 @@ export async function showEmbedView(
 }
 
 /**
- * The A/B difference in embed mode (embed.html?…&ab=max_depth:1): the difference view over the
- * image (magenta where A and B differ by more than one level) and the count, as in the app.
+ * The A/B difference in embed mode (embed.html?…&ab=max_depth:1, or ab=scene:… with B's scene in a
+ * pool of its own): the difference view over the image (magenta where A and B differ by more than
+ * one level) and the count, as in the app. `b`: B's run and the pool it is loaded in (A's pool with
+ * B's options for a setting; B's own for a scene revision). Images of different sizes are refused
+ * with the reason (two revisions' cameras), never compared.
  */
 export async function showEmbedAb(
   pool: RenderPool,
-  runA: { sceneId: number; options: string; width: number; height: number },
-  optionsB: string,
+  runA: StatsRun,
+  b: { pool: RenderPool; run: StatsRun },
   label: string,
   stack: HTMLElement,
   overlay: HTMLCanvasElement,
@@ -83,12 +86,17 @@ export async function showEmbedAb(
     count,
     " pixels differ",
   );
-  stack.insertBefore(layer, overlay);
   stack.after(line);
+  if (b.run.width !== runA.width || b.run.height !== runA.height) {
+    count.dataset.comparable = "false";
+    line.textContent = `A/B ${label}: not compared — A's image is ${runA.width}×${runA.height} pixels and B's ${b.run.width}×${b.run.height} (the two revisions' cameras differ in size).`;
+    return;
+  }
+  stack.insertBefore(layer, overlay);
   const a = await renderStats(pool, runA);
-  const b = await renderStats(pool, { ...runA, options: optionsB });
+  const sb = await renderStats(b.pool, b.run);
   const ra = a.imageRgba();
-  const rb = b.imageRgba();
+  const rb = sb.imageRgba();
   layer.width = a.width;
   layer.height = a.height;
   layer

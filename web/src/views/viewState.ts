@@ -1,18 +1,30 @@
 // The whole-image views' part of the URL: view=colour|rays|depth|nodes|stop|shadow|selfhit and
 // ab=OPTION:VALUE (the A/B comparison's second setting: ab=max_depth:2, ab=offset:fixed,
-// ab=min_contribution:0.05, ab=epsilon:1e-7, ab=shadows:off, …) with abmode=side|swipe|diff. Kept
+// ab=min_contribution:0.05, ab=epsilon:1e-7, ab=shadows:off, …, or a second scene revision with the
+// same settings: ab=scene:original, the lesson's own scene, and ab=scene:pinned, the revision
+// pinned as B, which a link carries in its #sceneb= fragment, scenePin.ts) with abmode=side|swipe|diff. Kept
 // apart from lib/urlState.ts and appended to its query like the labs' state. Pure
 // (viewState.test.ts).
 
 import { type OffsetMethod, TERM_NAMES, type TermName, type TracerOptions } from "../core/types";
+import type { ScenePin } from "./scenePin";
 import { VIEWS, type ViewName } from "./stats";
+
+/** B's scene when B is a second scene revision: the lesson's own scene, or the pinned revision. */
+export const SCENE_REVISIONS = ["original", "pinned"] as const;
+export type SceneRevision = (typeof SCENE_REVISIONS)[number];
 
 /** B's one setting that differs from A. */
 export type AbSetting =
   | { option: "max_depth"; value: number }
   | { option: "min_contribution" | "epsilon"; value: number }
   | { option: "offset"; value: OffsetMethod }
-  | { option: TermName; value: boolean };
+  | { option: TermName; value: boolean }
+  | { option: "scene"; value: SceneRevision };
+
+/** Whether B is another scene (rendered with A's settings) rather than another setting. */
+export const isSceneAb = (ab: AbSetting | null): ab is { option: "scene"; value: SceneRevision } =>
+  ab?.option === "scene";
 
 export const AB_MODES = ["side", "swipe", "diff"] as const;
 export type AbMode = (typeof AB_MODES)[number];
@@ -21,9 +33,11 @@ export interface ViewsState {
   view: ViewName;
   ab: AbSetting | null;
   abMode: AbMode;
+  /** The revision pinned as B for ab=scene:pinned (not in the query: localStorage or #sceneb=). */
+  pin: ScenePin | null;
 }
 
-export const emptyViewsState = (): ViewsState => ({ view: "colour", ab: null, abMode: "side" });
+export const emptyViewsState = (): ViewsState => ({ view: "colour", ab: null, abMode: "side", pin: null });
 
 const OFFSETS: readonly OffsetMethod[] = ["robust", "fixed", "none"];
 
@@ -52,13 +66,20 @@ export function parseAb(text: string): { ab: AbSetting | null; problem: string |
       return { ab: { option, value: value as OffsetMethod }, problem: null };
     return fail(`offset must be one of ${OFFSETS.join(", ")}`);
   }
+  if (option === "scene") {
+    if ((SCENE_REVISIONS as readonly string[]).includes(value))
+      return { ab: { option, value: value as SceneRevision }, problem: null };
+    return fail(
+      "scene must be original (the lesson's own scene) or pinned (the revision pinned as B, in the link's #sceneb=)",
+    );
+  }
   if ((TERM_NAMES as readonly string[]).includes(option)) {
     if (value === "on" || value === "off")
       return { ab: { option: option as TermName, value: value === "on" }, problem: null };
     return fail(`${option} must be on or off`);
   }
   return fail(
-    `expected OPTION:VALUE with OPTION one of max_depth, min_contribution, epsilon, offset, ${TERM_NAMES.join(", ")}`,
+    `expected OPTION:VALUE with OPTION one of max_depth, min_contribution, epsilon, offset, ${TERM_NAMES.join(", ")}, scene`,
   );
 }
 
@@ -102,10 +123,12 @@ export function viewsParams(s: ViewsState): [string, string][] {
   return out;
 }
 
-/** B's options: A's with the one setting changed. */
+/** B's options: A's with the one setting changed (A's own when B is another scene revision). */
 export function optionsB(a: TracerOptions, ab: AbSetting): TracerOptions {
   const b: TracerOptions = { ...a, terms: { ...(a.terms ?? {}) } };
   switch (ab.option) {
+    case "scene":
+      return { ...a };
     case "max_depth":
       b.max_depth = ab.value;
       break;

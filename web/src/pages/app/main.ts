@@ -8,6 +8,7 @@ import { SettingsPanel } from "../../app/settingsPanel";
 import { SharePanel } from "../../app/sharePanel";
 import { diagnosticText } from "../../core/errors";
 import { SceneEditor } from "../../edit/editor";
+import { SCENE_FRAGMENT_KEY, withFragmentField } from "../../edit/sceneLink";
 import { incomingScene, type SharedScene } from "../../edit/sharedScene";
 import { validateScene } from "../../edit/validateScene";
 import { ImageView, OverlaySwitch } from "../../inspect/imageView";
@@ -149,8 +150,20 @@ const viewPanel = new ViewPanel(app, statsService, {
   overlay,
   tools: imageStack.parentElement?.querySelector<HTMLElement>(".panel-tools") ?? imageStack,
 });
-// The A/B comparison of two settings, down to the differing rays of the selected pixel.
-const abPanel = new AbPanel(app, statsService, treeEl);
+// The A/B comparison of two settings or two scene revisions, down to the differing rays of the
+// selected pixel (pinned revisions are kept per lesson, like edits).
+const abPanel = new AbPanel(
+  app,
+  statsService,
+  treeEl,
+  (() => {
+    try {
+      return window.localStorage;
+    } catch {
+      return null;
+    }
+  })(),
+);
 // Both under the image's figures (the rays by kind and the timing line come first).
 // Under the image's figures (its timing line), in the image's panel: not inside the image's frame,
 // which sizes and centres the image alone.
@@ -195,7 +208,13 @@ let shared: SharedScene | null = null;
 function dropShared(): void {
   if (!shared && !app.view.scene) return;
   shared = null;
-  if (location.hash) history.replaceState(null, "", `${location.pathname}${location.search}`);
+  // Only the scene's field: the A/B's pinned revision (#sceneb=) stays while it is in use.
+  if (location.hash)
+    history.replaceState(
+      null,
+      "",
+      `${location.pathname}${location.search}${withFragmentField(location.hash, SCENE_FRAGMENT_KEY, null)}`,
+    );
   if (app.view.scene) app.setView({ scene: null });
 }
 
@@ -321,6 +340,8 @@ new LessonPanel(
     warnings: (text) => validateScene(text).then((r) => r.warnings.map(diagnosticText)),
   },
 );
+// "Pin this scene as B" under the editor too: the instructor pins, then goes on editing.
+$<HTMLButtonElement>("scene-reset").after(abPanel.pinButton("scene-pin"));
 $<HTMLButtonElement>("scene-apply").addEventListener("click", () => {
   // validated first: a bad scene shows its errors and keeps the last good render (editor.ts)
   editor.applyNow();
@@ -365,6 +386,8 @@ void (async () => {
   const pixel = app.view.pixel ?? l?.pixel ?? null;
   if (app.view.lesson === null && l) app.setView({ lesson: l.id });
   if (epsilonLab.openFromUrl()) return;
+  // The A/B's pinned revision a link carries (#sceneb=), checked by the core's validator.
+  void abPanel.adoptLinkPin(location.hash, l?.id ?? null, validateScene);
   const incoming = await incomingScene(location.hash, app.view.scene, location.href);
   if (incoming && "error" in incoming) {
     app.addUrlProblem(incoming.error);

@@ -7,6 +7,7 @@ import "./embed.css";
 import { errorLines } from "../../core/errors";
 import type { RayTree, SceneInfo } from "../../core/types";
 import { incomingScene } from "../../edit/sharedScene";
+import { validateScene } from "../../edit/validateScene";
 import { drawTree } from "../../inspect/draw";
 import { drawOptions, type RayFocus } from "../../inspect/overlay";
 import { flatten } from "../../inspect/treeText";
@@ -23,7 +24,9 @@ import { packParam, withPackParam } from "../../teach/pack";
 import { openPack } from "../../teach/packCheck";
 import { Stepper } from "../../teach/stepper";
 import { showEmbedAb, showEmbedView } from "../../views/embedView";
-import { abText, optionsB, parseViewsState, viewsParams } from "../../views/viewState";
+import { pinFromLink } from "../../views/scenePin";
+import type { StatsRun } from "../../views/statsRender";
+import { abText, isSceneAb, optionsB, parseViewsState, viewsParams } from "../../views/viewState";
 
 const imageCanvas = $<HTMLCanvasElement>("image");
 const overlay = $<HTMLCanvasElement>("overlay");
@@ -252,14 +255,53 @@ async function start(): Promise<void> {
   // A whole-image view, or the A/B difference (ab= wins: both draw over the image).
   const run = { sceneId: 1, options: optionsJson(), width: cam.width, height: cam.height };
   const ab = views.ab;
-  if (ab) {
+  if (isSceneAb(ab)) {
+    // B is a second scene revision with A's settings, in workers of its own.
+    abScene(
+      ab.value === "original" ? { text: lesson.sceneJson } : await pinFromLink(location.hash, validateScene),
+    )
+      .then(async (b) => {
+        if (!b) return;
+        showEmbedAb(pool, run, b, abText(ab), stack, overlay).catch((e: Error) =>
+          showError(errorText(e.message)),
+        );
+      })
+      .catch((e: Error) =>
+        showError([`B (${abText(ab)}) could not be loaded: ${errorText(e.message).join("; ")}`]),
+      );
+  } else if (ab) {
     const b = JSON.stringify(optionsB(tracerOptions(state), ab));
-    showEmbedAb(pool, run, b, abText(ab), stack, overlay).catch((e: Error) =>
-      showError(errorText(e.message)),
+    showEmbedAb(pool, run, { pool, run: { ...run, options: b } }, abText(ab), stack, overlay).catch(
+      (e: Error) => showError(errorText(e.message)),
     );
   } else if (views.view !== "colour") {
     showEmbedView(pool, run, views.view, stack, overlay).catch((e: Error) => showError(errorText(e.message)));
   }
+}
+
+/**
+ * B's scene for ab=scene:… loaded into a pool of its own (scene id 2); null (with the error shown)
+ * when the link's pinned revision is missing or refused.
+ */
+async function abScene(
+  b: { text: string } | { error: string } | null,
+): Promise<{ pool: RenderPool; run: StatsRun } | null> {
+  if (b === null) {
+    showError([
+      `${abText(views.ab ?? { option: "scene", value: "pinned" })}: this link carries no pinned revision (#sceneb=)`,
+    ]);
+    return null;
+  }
+  if ("error" in b) {
+    showError([b.error]);
+    return null;
+  }
+  const poolB = new RenderPool({ size: workers, make: makeWorker });
+  const infoB = JSON.parse(await poolB.load(2, b.text)) as SceneInfo;
+  return {
+    pool: poolB,
+    run: { sceneId: 2, options: optionsJson(), width: infoB.camera.width, height: infoB.camera.height },
+  };
 }
 
 Object.assign(window, {
