@@ -359,7 +359,7 @@ export class AbPanel {
     if (this.linkPin) return { missing: `${this.linkPin.error} B has no pinned revision to show.` };
     return {
       missing:
-        'No revision is pinned for this lesson yet: press "Pin this scene as B" (here or under Scene JSON), then edit the scene; A/B then compares the edit with the pinned revision.',
+        'No revision is pinned for this lesson yet: press "Pin this scene as B" (here or under the scene editor), then edit the scene; A/B then compares the edit with the pinned revision.',
     };
   }
 
@@ -451,7 +451,7 @@ export class AbPanel {
     const st = this.app.state;
     const aName = st.customScene ? "the edited scene" : st.preset ? st.preset.title : "the lesson's scene";
     const same = rev.text === st.sceneJson;
-    this.summary.textContent = `A: ${aName} · B: ${rev.label}, with the same settings${same ? " — the same text as A: edit the scene (Scene JSON) to see what the edit changes" : ""}`;
+    this.summary.textContent = `A: ${aName} · B: ${rev.label}, with the same settings${same ? " — the same text as A: edit the scene (in the scene editor) to see what the edit changes" : ""}`;
     const options = JSON.stringify(this.app.options());
     const camA = scene.info.camera;
     this.sceneB
