@@ -242,3 +242,44 @@ test.describe("a hostile pinned revision in a link", () => {
     await expect(page.getByTestId("scene-errors")).toContainText("#sceneb=");
   });
 });
+
+for (const [name, w, h] of [
+  ["projector", 1280, 720],
+  ["phone", 390, 844],
+] as const) {
+  test(`${name} ${w}×${h}: the A/B panel with a pinned revision fits its column`, async ({ page }) => {
+    await page.setViewportSize({ width: w, height: h });
+    await page.goto(`./?lesson=${LESSON}`);
+    await waitRendered(page);
+    await applyScene(page, edit1);
+    await waitRendered(page);
+    await page.getByTestId("ab-pin").click();
+    await applyScene(page, edit2);
+    await waitRendered(page);
+    await abDone(page);
+    await expect(page.getByTestId("ab-diff-count")).not.toHaveText("0");
+    const s = await page.evaluate(() => ({
+      scroll: document.documentElement.scrollWidth,
+      inner: window.innerWidth,
+    }));
+    expect(s.scroll).toBeLessThanOrEqual(s.inner);
+    const panel = await page.getByTestId("ab-panel").boundingBox();
+    if (!panel) throw new Error("the A/B panel has no box");
+    for (const id of [
+      "ab-setting",
+      "ab-mode",
+      "ab-pin",
+      "ab-pin-status",
+      "ab-summary",
+      "ab-image-a",
+      "ab-image-b",
+    ]) {
+      const b = await page.getByTestId(id).boundingBox();
+      expect(b, id).not.toBeNull();
+      if (!b) continue;
+      expect(b.x, `${id}: left edge`).toBeGreaterThanOrEqual(panel.x - 1);
+      expect(b.x + b.width, `${id}: right edge`).toBeLessThanOrEqual(panel.x + panel.width + 1);
+    }
+    await page.getByTestId("ab-panel").screenshot({ path: `test-results/ab-scene/panel-${name}.png` });
+  });
+}

@@ -338,7 +338,7 @@ export class AbPanel {
   private showPin(): void {
     const pin = this.app.state.views.pin;
     this.pinStatus.textContent = pin
-      ? `B can be ${pinLabel(pin)} (${pin.text.length.toLocaleString("en")} characters): scene:pinned`
+      ? `B = scene:pinned is ${pinLabel(pin)} (${pin.text.length.toLocaleString("en")} characters)`
       : "";
     const ready = this.app.state.scene !== null;
     for (const b of this.pinButtons) b.disabled = !ready;
@@ -391,6 +391,7 @@ export class AbPanel {
     this.mode.value = this.app.state.views.abMode;
     if (ab && document.activeElement !== this.input) this.input.value = abText(ab);
     const seq = ++this.seq;
+    this.showPin();
     if (!ab || !scene) {
       this.root.dataset.state = "idle";
       this.images.hidden = true;
@@ -401,7 +402,6 @@ export class AbPanel {
       this.markA(null);
       return;
     }
-    this.showPin();
     this.cameraNote.hidden = true;
     this.comparable = true;
     delete this.count.dataset.comparable;
