@@ -6,11 +6,19 @@
 // interleaved, and counts its fastest (the `seconds` of --stats, the render alone: the JSON is
 // written after it); the figure is the median over --runs rounds. Prints one line per scene and the
 // ratio over all scenes (total statistics time / total plain time). The goal: at most ~1.5×.
+// Then the same in wasm, both builds (plain and +simd128, web/src/wasm-pkg*/, as built by
+// scripts/build-wasm.sh), in Node (V8, the engine of Chromium's workers): one Tracer per scene does
+// what a worker does for a frame, tile by tile (64×64 tiles): `render_tile` for the plain image,
+// `stats_tile` for the views' statistics render. The two alternate frame by frame; each round counts
+// each one's fastest of --frames, the figure is the median over --runs rounds; the rays each cast
+// are checked equal. `--no-native` / `--no-wasm` skip a part.
 // Usage: node scripts/bench-aov.mjs [--runs N (3)] [--frames N (3)] [--size W,H (400,300)] [--json]
+//                                   [--no-native] [--no-wasm]
 import { execFileSync } from "node:child_process";
-import { existsSync, mkdirSync, readdirSync } from "node:fs";
+import { existsSync, mkdirSync, readdirSync, readFileSync } from "node:fs";
+import os from "node:os";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
+import { fileURLToPath, pathToFileURL } from "node:url";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const cli = path.join(root, "wasm-core", "target", "release", "raytree");
@@ -23,8 +31,10 @@ const runs = Number(opt("runs", "3"));
 const frames = Number(opt("frames", "3"));
 const [width, height] = opt("size", "400,300").split(",");
 const json = args.includes("--json");
+const native = !args.includes("--no-native");
+const wasm = !args.includes("--no-wasm");
 
-if (!existsSync(cli)) {
+if (native && !existsSync(cli)) {
   execFileSync(
     "cargo",
     ["build", "--release", "--manifest-path", path.join(root, "wasm-core", "Cargo.toml"), "--bin", "raytree"],
@@ -69,7 +79,7 @@ const lessons = readdirSync(path.join(root, "lessons"), { withFileTypes: true })
 const rows = [];
 let plainTotal = 0;
 let statsTotal = 0;
-for (const id of lessons) {
+for (const id of native ? lessons : []) {
   const scene = path.join(root, "lessons", id, "scene.json");
   const plain = [];
   const stats = [];
@@ -93,9 +103,81 @@ for (const id of lessons) {
       `${id.padEnd(28)} plain ${row.plain_ms.toFixed(1).padStart(7)} ms   statistics ${row.stats_ms.toFixed(1).padStart(7)} ms   ×${row.ratio.toFixed(2)}`,
     );
 }
-const ratio = statsTotal / plainTotal;
-if (json) console.log(JSON.stringify({ width, height, runs, frames, rows, ratio }));
-else
+const ratio = native ? statsTotal / plainTotal : null;
+if (native && !json)
   console.log(
     `all ${rows.length} lessons at ${width}×${height}, 1 thread: statistics render / plain render = ×${ratio.toFixed(2)} (goal: at most ~1.5)`,
   );
+
+// ------------------------------------------------------------------------------------------ wasm
+const TILE = 64;
+
+/** A frame tile by tile as a worker renders it: `call(x, y, w, h)` per tile; ms and rays cast. */
+function frame(tracer, call, w, h) {
+  let rays = 0;
+  const start = performance.now();
+  for (let y = 0; y < h; y += TILE)
+    for (let x = 0; x < w; x += TILE) {
+      call(x, y, Math.min(TILE, w - x), Math.min(TILE, h - y));
+      for (const c of tracer.last_counts()) rays += c;
+    }
+  return { ms: performance.now() - start, rays };
+}
+
+const wasmResults = [];
+for (const build of wasm ? ["wasm-pkg", "wasm-pkg-simd"] : []) {
+  const dir = path.join(root, "web", "src", build);
+  const bin = path.join(dir, "raytree_wasm_bg.wasm");
+  if (!existsSync(bin)) {
+    console.log(`${build}: not built (bash scripts/build-wasm.sh); skipped`);
+    continue;
+  }
+  const api = await import(pathToFileURL(path.join(dir, "raytree_wasm.js")).href);
+  await api.default({ module_or_path: readFileSync(bin) });
+  const label = build === "wasm-pkg" ? "wasm" : "wasm simd128";
+  const wrows = [];
+  let wPlain = 0;
+  let wStats = 0;
+  for (const id of lessons) {
+    const tracer = new api.Tracer(readFileSync(path.join(root, "lessons", id, "scene.json"), "utf8"));
+    const cam = JSON.parse(tracer.scene_info()).scene_camera;
+    tracer.set_camera(JSON.stringify({ ...cam, width: Number(width), height: Number(height) }));
+    const w = tracer.width();
+    const h = tracer.height();
+    // One untimed frame of each first: V8 compiles the module's hot functions on first use.
+    frame(tracer, (x, y, tw, th) => tracer.render_tile(x, y, tw, th), w, h);
+    frame(tracer, (x, y, tw, th) => tracer.stats_tile(x, y, tw, th), w, h);
+    const plain = [];
+    const stats = [];
+    for (let r = 0; r < runs; r++) {
+      let p = Number.POSITIVE_INFINITY;
+      let s = Number.POSITIVE_INFINITY;
+      for (let f = 0; f < frames; f++) {
+        const a = frame(tracer, (x, y, tw, th) => tracer.render_tile(x, y, tw, th), w, h);
+        const b = frame(tracer, (x, y, tw, th) => tracer.stats_tile(x, y, tw, th), w, h);
+        if (a.rays !== b.rays) throw new Error(`${label} ${id}: ${a.rays} rays plain, ${b.rays} in the statistics render`);
+        p = Math.min(p, a.ms);
+        s = Math.min(s, b.ms);
+      }
+      plain.push(p);
+      stats.push(s);
+    }
+    tracer.free();
+    const row = { scene: id, plain_ms: median(plain), stats_ms: median(stats) };
+    row.ratio = row.stats_ms / row.plain_ms;
+    wPlain += row.plain_ms;
+    wStats += row.stats_ms;
+    wrows.push(row);
+    if (!json)
+      console.log(
+        `${label.padEnd(13)} ${id.padEnd(28)} plain ${row.plain_ms.toFixed(1).padStart(7)} ms   statistics ${row.stats_ms.toFixed(1).padStart(7)} ms   ×${row.ratio.toFixed(2)}`,
+      );
+  }
+  const wr = wStats / wPlain;
+  wasmResults.push({ build: label, rows: wrows, ratio: wr });
+  if (!json)
+    console.log(
+      `${label}: all ${wrows.length} lessons at ${width}×${height}, ${TILE}×${TILE} tiles, one tracer (Node ${process.versions.node}, V8 ${process.versions.v8}; load average ${os.loadavg()[0].toFixed(2)} on ${os.cpus().length} cores): stats_tile / render_tile = ×${wr.toFixed(2)} (goal: at most ~1.5)`,
+    );
+}
+if (json) console.log(JSON.stringify({ width, height, runs, frames, rows, ratio, wasm: wasmResults }));

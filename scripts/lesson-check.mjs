@@ -8,16 +8,21 @@
 //   - each lesson: the pack's size limits (web/src/teach/pack.ts PACK_LIMITS), scene.json valid
 //     (the core's errors, by field and line), lesson.json's fields, the pixel inside the image, every
 //     `expect` promise held by the pixel's tree, the question's answer agreeing with the tree where
-//     `question.from_tree` says where it is, lesson.json "scenes" present and valid, and the lesson
-//     text's images and links (what the page would not show: remote images, javascript: links).
+//     `question.from_tree` says where it is, the answer of a question answered from a view
+//     (`question.from_view`: an A/B figure) agreeing with the two images the CLI renders (A with
+//     the lesson's settings, B with from_view.ab; compared by the app's own rule, views/abDiff.ts),
+//     lesson.json "scenes" present and valid, and the lesson text's images and links (what the page
+//     would not show: remote images, javascript: links).
 // Every problem is one line naming the lesson folder, the file and the field. Exit status: 0 when
 // there is no error (warnings allowed), 1 when there is one, 2 on a usage error.
 // Options: --cli PATH (default wasm-core/target/release/raytree, or $RAYTREE), --quiet (errors and
 // warnings only).
 import { spawnSync } from "node:child_process";
-import { existsSync, readdirSync, readFileSync, statSync } from "node:fs";
+import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
 import { basename, dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
+import { PNG } from "pngjs";
 
 const repo = resolve(dirname(fileURLToPath(import.meta.url)), "..");
 
@@ -49,7 +54,8 @@ if (!existsSync(cli))
 const { runnerImport } = await import("vite");
 const load = async (file) =>
   (await runnerImport(join(repo, file), { configFile: false, root: repo, logLevel: "error" })).module;
-const { checkMeta, checkTree, problemText } = await load("web/src/teach/lessonCheck.ts");
+const { checkMeta, checkTree, checkViewAnswer, problemText } = await load("web/src/teach/lessonCheck.ts");
+const { compareImages } = await load("web/src/views/abDiff.ts");
 const { PACK_LIMITS, LESSON_FOLDER, imageSources } = await load("web/src/teach/pack.ts");
 
 let errors = 0;
@@ -200,7 +206,44 @@ function checkLesson(dir, folder, label) {
     return;
   }
   for (const p of checkTree(checked, tree)) say(problemText(where, p));
-  if (errors === before) info(`ok: ${where} (pixel ${checked.pixel.join(",")}${checked.expect ? ", expect holds" : ""}${checked.fromTree ? ", answer agrees with the tree" : ""})`);
+  if (checked.fromView) checkFromView(where, file("scene.json"), meta.settings, checked);
+  if (errors === before) info(`ok: ${where} (pixel ${checked.pixel.join(",")}${checked.expect ? ", expect holds" : ""}${checked.fromTree ? ", answer agrees with the tree" : ""}${checked.fromView ? ", answer agrees with the A/B view" : ""})`);
+}
+
+/**
+ * A question answered from a view: the CLI renders A (the lesson's settings) and B (the same with
+ * from_view.ab; a term switch goes into a copy of the scene's render.terms, the CLI's only way to
+ * switch a term), the app's rule compares them, and the answer must match the figure.
+ */
+function checkFromView(where, scenePath, settings, checked) {
+  const ab = checked.fromView.ab;
+  const tmp = mkdtempSync(join(tmpdir(), "lesson-check-"));
+  try {
+    const png = (name, scene, flags) => {
+      const out = join(tmp, `${name}.png`);
+      const r = raytree("render", scene, "-o", out, ...flags);
+      if (!r.ok) {
+        say(`${where}/lesson.json: question.from_view: the CLI could not render ${name}: ${r.err.replace(/^raytree: /, "")}`);
+        return null;
+      }
+      return PNG.sync.read(readFileSync(out));
+    };
+    const a = png("A", scenePath, settingsFlags(where, settings));
+    let sceneB = scenePath;
+    let settingsB = { ...(settings ?? {}) };
+    if (typeof ab.value === "boolean") {
+      const scene = JSON.parse(readFileSync(scenePath, "utf8"));
+      scene.render = { ...(scene.render ?? {}), terms: { ...(scene.render?.terms ?? {}), [ab.option]: ab.value } };
+      sceneB = join(tmp, "scene-b.json");
+      writeFileSync(sceneB, JSON.stringify(scene));
+    } else settingsB = { ...settingsB, [ab.option]: ab.value };
+    const b = png("B", sceneB, settingsFlags(where, settingsB));
+    if (!a || !b) return;
+    for (const p of checkViewAnswer(checked, compareImages(a.data, b.data, a.width * a.height)))
+      say(problemText(where, p));
+  } finally {
+    rmSync(tmp, { recursive: true, force: true });
+  }
 }
 
 function checkFolder(arg) {

@@ -7,7 +7,7 @@ import { existsSync, readFileSync } from "node:fs";
 import { resolve } from "node:path";
 import { describe, expect, it } from "vitest";
 import type { RayTree } from "../core/types";
-import { checkMeta, checkTree, valueFromTree } from "./lessonCheck";
+import { checkMeta, checkTree, checkViewAnswer, valueFromTree, viewFigure } from "./lessonCheck";
 
 const tree = JSON.parse(readFileSync(resolve("web/src/teach/fixtures/tir-tree.json"), "utf8")) as RayTree;
 
@@ -90,6 +90,61 @@ describe("checkTree", () => {
       question: { prompt: "?", kind: "number", answer: 3, from_tree: { node: "0.9.9", field: "hit.t" } },
     });
     expect(checkTree(missing, tree)[0]?.message).toMatch(/no node "0\.9\.9"/);
+  });
+});
+
+describe("a question answered from a view (from_view)", () => {
+  const base = { title: "t", pixel: [1, 1], expect: { kinds: ["primary"] } };
+  const q = (from_view: unknown, extra: Record<string, unknown> = {}) => ({
+    ...base,
+    question: { prompt: "?", kind: "number", answer: 1, tolerance: 0.05, from_view, ...extra },
+  });
+
+  it("reads B's setting as a link writes it and names what is wrong", () => {
+    const ok = checkMeta(q({ ab: "min_contribution:0", figure: "percent" }));
+    expect(ok.problems).toEqual([]);
+    expect(ok.checked.fromView).toEqual({ ab: { option: "min_contribution", value: 0 }, figure: "percent" });
+    const fields = (m: unknown) => checkMeta(m).problems.map((p) => `${p.field}: ${p.message}`);
+    expect(fields(q({ ab: "max_depth:99", figure: "count" }))).toEqual([
+      "question.from_view.ab: ab=max_depth:99: max_depth must be a whole number from 0 to 64",
+    ]);
+    expect(fields(q({ ab: "scene:original", figure: "count" }))[0]).toContain("not two scene revisions");
+    expect(fields(q({ ab: "shadows:off", figure: "share" }))).toEqual([
+      "question.from_view.figure: required: one of count, percent, largest",
+    ]);
+    expect(fields(q("count"))[0]).toContain('question.from_view: must be {"ab": "OPTION:VALUE"');
+    expect(
+      fields(q({ ab: "shadows:off", figure: "count" }, { from_tree: { count: { kind: "shadow" } } })),
+    ).toEqual([
+      "question.from_view: a question is answered from the tree (from_tree) or from a view, not both",
+    ]);
+    const choice = checkMeta({
+      ...base,
+      question: {
+        prompt: "?",
+        kind: "choice",
+        choices: ["a", "b"],
+        answer: 0,
+        from_view: { ab: "shadows:off", figure: "count" },
+      },
+    });
+    expect(choice.problems.map((p) => p.message)).toEqual(["only a number question is answered from a view"]);
+    expect(choice.checked.fromView).toBeNull();
+  });
+
+  it("checks the answer against the A/B figure within the tolerance", () => {
+    const { checked } = checkMeta(q({ ab: "min_contribution:0", figure: "percent" }));
+    const d = { count: 1_202, pixels: 120_000, largest: 6 };
+    expect(viewFigure(d, "percent")).toBeCloseTo(1.0017, 4);
+    expect(viewFigure(d, "count")).toBe(1_202);
+    expect(viewFigure(d, "largest")).toBe(6);
+    expect(checkViewAnswer(checked, d)).toEqual([]);
+    const off = checkViewAnswer(checked, { ...d, count: 2_400 });
+    expect(off).toHaveLength(1);
+    expect(off[0]?.field).toBe("question.answer");
+    expect(off[0]?.message).toBe(
+      "1 (± 0.05), but in the A/B against min_contribution:0 2 % of the 120,000 pixels differ by more than one 8-bit level (2,400 of 120,000, largest 6 levels)",
+    );
   });
 });
 

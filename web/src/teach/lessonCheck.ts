@@ -3,11 +3,16 @@
 // `npm run lesson:check DIR` (scripts/lesson-check.mjs, on the native CLI's trees). Two kinds of
 // check: lesson.json's fields on their own (checkMeta), then what its pixel's ray tree must show
 // (checkTree: `expect`, and the question's answer where `question.from_tree` says what it is in the
-// tree). The tree always comes from the core; nothing here traces. Every problem names its file and
-// field, so an author knows what to change.
+// tree), and, for a question answered from a whole-image view (`question.from_view`: an A/B figure,
+// docs/authoring.md), its answer against the two images the core rendered (checkViewAnswer; only
+// `npm run lesson:check` renders them: a page opening a pack checks trees, not whole images). The
+// trees and images always come from the core; nothing here traces. Every problem names its file
+// and field, so an author knows what to change.
 
 import type { PruneReason, RayKind, RayNode } from "../core/types";
 import { TERM_NAMES } from "../core/types";
+import type { AbDifference } from "../views/abDiff";
+import { type AbSetting, abText, isSceneAb, parseAb } from "../views/viewState";
 import { parseQuestion, type Question } from "./question";
 
 /** One thing wrong with a lesson: its file, the field (a JSON path) and what is wrong. */
@@ -59,12 +64,28 @@ export type FromTree =
     }
   | { node: NodeRef; field: string };
 
+/** The A/B figures a question may be answered from (the difference view's, `ab-diff-count`). */
+export const VIEW_FIGURES = ["count", "percent", "largest"] as const;
+export type ViewFigure = (typeof VIEW_FIGURES)[number];
+
+/**
+ * Where a number question's answer is in a whole-image view: a figure of the A/B comparison of the
+ * lesson's settings (A) against B = A with `ab` (ab=OPTION:VALUE, as in a link): the pixels that
+ * differ by more than one 8-bit level (`count`), their share of the image in % (`percent`), or the
+ * largest difference in levels (`largest`).
+ */
+export interface FromView {
+  ab: AbSetting;
+  figure: ViewFigure;
+}
+
 export interface CheckedMeta {
   title: string | null;
   pixel: [number, number] | null;
   expect: LessonExpect | null;
   question: Question | null;
   fromTree: FromTree | null;
+  fromView: FromView | null;
   /** For a choice question with `from_tree`: the tree value each choice stands for. */
   choiceValues: unknown[] | null;
 }
@@ -89,6 +110,7 @@ export function checkMeta(
     expect: null,
     question: null,
     fromTree: null,
+    fromView: null,
     choiceValues: null,
   };
   if (!isObject(meta)) {
@@ -116,6 +138,7 @@ export function checkMeta(
     if (q) {
       checked.question = q.question;
       checked.fromTree = q.fromTree;
+      checked.fromView = q.fromView;
       checked.choiceValues = q.choiceValues;
     }
   }
@@ -219,7 +242,12 @@ function checkExpectField(e: unknown, bad: Bad): LessonExpect | null {
 function checkQuestionField(
   v: unknown,
   bad: Bad,
-): { question: Question; fromTree: FromTree | null; choiceValues: unknown[] | null } | null {
+): {
+  question: Question;
+  fromTree: FromTree | null;
+  fromView: FromView | null;
+  choiceValues: unknown[] | null;
+} | null {
   if (!isObject(v)) {
     bad("question", "must be an object");
     return null;
@@ -268,7 +296,79 @@ function checkQuestionField(
         );
     }
   } else if (v.choice_values !== undefined) bad("question.choice_values", "only used with from_tree", true);
-  return { question: before, fromTree, choiceValues };
+  const fromView = v.from_view === undefined ? null : checkFromView(v.from_view, before, fromTree, bad);
+  return { question: before, fromTree, fromView, choiceValues };
+}
+
+function checkFromView(f: unknown, q: Question, fromTree: FromTree | null, bad: Bad): FromView | null {
+  const shape = `{"ab": "OPTION:VALUE", "figure": ${VIEW_FIGURES.map((x) => `"${x}"`).join(" | ")}}`;
+  if (!isObject(f)) {
+    bad("question.from_view", `must be ${shape}`);
+    return null;
+  }
+  let ok = true;
+  if (q.kind !== "number") {
+    bad("question.from_view", "only a number question is answered from a view");
+    ok = false;
+  }
+  if (fromTree) {
+    bad("question.from_view", "a question is answered from the tree (from_tree) or from a view, not both");
+    ok = false;
+  }
+  let ab: AbSetting | null = null;
+  if (typeof f.ab !== "string")
+    bad("question.from_view.ab", `required: B's setting as a link writes it, ${shape}`);
+  else {
+    const r = parseAb(f.ab);
+    if (!r.ab) bad("question.from_view.ab", r.problem ?? "not a setting B can take");
+    else if (isSceneAb(r.ab))
+      bad(
+        "question.from_view.ab",
+        "a question compares the lesson's scene under two settings, not two scene revisions",
+      );
+    else ab = r.ab;
+  }
+  const figure = f.figure;
+  if (!(VIEW_FIGURES as readonly unknown[]).includes(figure))
+    bad("question.from_view.figure", `required: one of ${VIEW_FIGURES.join(", ")}`);
+  for (const k of Object.keys(f))
+    if (k !== "ab" && k !== "figure")
+      bad(`question.from_view.${k}`, "unknown field (from_view has ab, figure)", true);
+  return ok && ab && (VIEW_FIGURES as readonly unknown[]).includes(figure)
+    ? { ab, figure: figure as ViewFigure }
+    : null;
+}
+
+/** The figure of an A/B difference a question's `from_view` names. */
+export function viewFigure(d: AbDifference, figure: ViewFigure): number {
+  if (figure === "count") return d.count;
+  if (figure === "largest") return d.largest;
+  return d.pixels ? (100 * d.count) / d.pixels : 0;
+}
+
+/**
+ * The question's answer against the A/B difference the core's two images give (`d`: A with the
+ * lesson's settings, B with `from_view.ab`): a problem when it is off by more than the tolerance.
+ */
+export function checkViewAnswer(meta: CheckedMeta, d: AbDifference, file = "lesson.json"): LessonProblem[] {
+  const q = meta.question;
+  const f = meta.fromView;
+  if (!q || q.kind !== "number" || !f) return [];
+  const value = viewFigure(d, f.figure);
+  if (Math.abs(value - q.answer) <= q.tolerance + 1e-9 * Math.max(1, Math.abs(q.answer))) return [];
+  const what = {
+    count: "pixels differ by more than one 8-bit level",
+    percent: `% of the ${d.pixels.toLocaleString("en")} pixels differ by more than one 8-bit level`,
+    largest: "levels is the largest difference",
+  }[f.figure];
+  const shown = f.figure === "percent" ? String(Math.round(value * 1000) / 1000) : String(value);
+  return [
+    {
+      file,
+      field: "question.answer",
+      message: `${q.answer} (± ${q.tolerance}), but in the A/B against ${abText(f.ab)} ${shown} ${what} (${d.count.toLocaleString("en")} of ${d.pixels.toLocaleString("en")}, largest ${d.largest} levels)`,
+    },
+  ];
 }
 
 /** Every node of a tree, depth first, with its path id ("0", "0.1", …). */
