@@ -283,3 +283,26 @@ for (const [name, w, h] of [
     await page.getByTestId("ab-panel").screenshot({ path: `test-results/ab-scene/panel-${name}.png` });
   });
 }
+
+test("the stopping lesson's question is answered from the A/B view its link opens", async ({ page }) => {
+  const meta = JSON.parse(readFileSync(`${repo}/lessons/stopping/lesson.json`, "utf8")) as {
+    question: { answer: number; tolerance: number; from_view: { ab: string; figure: string } };
+  };
+  expect(meta.question.from_view).toEqual({ ab: "min_contribution:0", figure: "percent" });
+  await page.goto("./?lesson=stopping");
+  await waitRendered(page);
+  await page.getByTestId("question-view").click();
+  await waitRendered(page);
+  await expect(page.getByTestId("ab-setting")).toHaveValue("min_contribution:0");
+  await expect(page.getByTestId("ab-mode")).toHaveValue("diff");
+  await abDone(page);
+  // A is the lesson's settings (min_contribution 0.05), B the same with no cutoff.
+  expect(page.url()).toContain("lesson=stopping");
+  const share = Number(await page.getByTestId("ab-diff-count").getAttribute("data-share"));
+  const percent = Math.round(share * 10_000) / 100;
+  expect(Math.abs(percent - meta.question.answer)).toBeLessThanOrEqual(meta.question.tolerance);
+  await expect(page.getByTestId("ab-diff-detail")).toContainText(`(${percent.toFixed(2)} % of 120,000)`);
+  await page.getByTestId("question-number").fill(String(percent));
+  await page.getByTestId("question-check").click();
+  await expect(page.getByTestId("question-feedback")).toHaveAttribute("data-correct", "true");
+});

@@ -353,7 +353,7 @@ export function viewFigure(d: AbDifference, figure: ViewFigure): number {
 export function checkViewAnswer(meta: CheckedMeta, d: AbDifference, file = "lesson.json"): LessonProblem[] {
   const q = meta.question;
   const f = meta.fromView;
-  if (!q || q.kind !== "number" || !f) return [];
+  if (q?.kind !== "number" || !f) return [];
   const value = viewFigure(d, f.figure);
   if (Math.abs(value - q.answer) <= q.tolerance + 1e-9 * Math.max(1, Math.abs(q.answer))) return [];
   const what = {

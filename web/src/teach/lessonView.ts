@@ -4,7 +4,24 @@
 import { type OffsetMethod, TERM_NAMES, type TermName } from "../core/types";
 import type { UrlState } from "../lib/urlState";
 import type { Lesson, LessonCatalog } from "./lessons";
+import { withPackParam } from "./pack";
 import { parseQuestion, renderQuestion } from "./question";
+
+/**
+ * For a question answered from a view (lesson.json question.from_view, lessonCheck.ts), a link that
+ * opens the lesson with that A/B in the difference view (`[data-testid=question-view]`); null for
+ * any other question. The lesson's settings are A, as when the lesson opens.
+ */
+export function questionViewLink(l: Lesson, packSpec: string | null): HTMLAnchorElement | null {
+  const fv = (l.meta?.question as { from_view?: { ab?: unknown } } | undefined)?.from_view;
+  if (typeof fv?.ab !== "string" || !/^[a-z_]+:[A-Za-z0-9.+-]+$/.test(fv.ab)) return null;
+  const a = document.createElement("a");
+  a.href = withPackParam(`?lesson=${encodeURIComponent(l.id)}&ab=${fv.ab}&abmode=diff`, packSpec);
+  a.dataset.testid = "question-view";
+  a.className = "quiz-view";
+  a.textContent = `Open the A/B it asks about: B = ${fv.ab}, the difference view`;
+  return a;
+}
 
 /**
  * Fills the options a lesson's lesson.json `settings` sets into `state`, where the URL did not set
@@ -123,6 +140,8 @@ export class LessonView {
     const q = parseQuestion(l?.meta?.question);
     if (q) renderQuestion(this.o.questionEl, q);
     else this.o.questionEl.textContent = l ? "This lesson has no question." : "";
+    const view = l && q ? questionViewLink(l, this.o.catalog.pack?.spec ?? null) : null;
+    if (view) this.o.questionEl.querySelector(".quiz-prompt")?.after(view);
     const body = this.o.bodyEl;
     body.classList.add("md");
     if (l?.markdown) body.innerHTML = this.o.render(l.markdown, l.source);
