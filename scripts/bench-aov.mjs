@@ -9,9 +9,10 @@
 // Then the same in wasm, both builds (plain and +simd128, web/src/wasm-pkg*/, as built by
 // scripts/build-wasm.sh), in Node (V8, the engine of Chromium's workers): one Tracer per scene does
 // what a worker does for a frame, tile by tile (64×64 tiles): `render_tile` for the plain image,
-// `stats_tile` for the views' statistics render. The two alternate frame by frame; each round counts
-// each one's fastest of --frames, the figure is the median over --runs rounds; the rays each cast
-// are checked equal. `--no-native` / `--no-wasm` skip a part.
+// `stats_tile` for the views' statistics render. The two alternate tile by tile (which goes first
+// alternates too), so a busy machine slows both alike; a frame's time is the sum of its tiles'.
+// Each round counts each one's fastest of --frames, the figure is the median over --runs rounds;
+// the rays each cast are checked equal. `--no-native` / `--no-wasm` skip a part.
 // Usage: node scripts/bench-aov.mjs [--runs N (3)] [--frames N (3)] [--size W,H (400,300)] [--json]
 //                                   [--no-native] [--no-wasm]
 import { execFileSync } from "node:child_process";
@@ -112,16 +113,38 @@ if (native && !json)
 // ------------------------------------------------------------------------------------------ wasm
 const TILE = 64;
 
-/** A frame tile by tile as a worker renders it: `call(x, y, w, h)` per tile; ms and rays cast. */
-function frame(tracer, call, w, h) {
-  let rays = 0;
-  const start = performance.now();
+/**
+ * One frame of each, tile by tile as a worker renders them, the plain tile and the statistics tile
+ * of the same 64×64 block one after the other (in alternating order): each one's ms (the sum of its
+ * tiles') and rays cast.
+ */
+function framePair(tracer, w, h) {
+  const t = { plain: 0, stats: 0, plainRays: 0, statsRays: 0 };
+  let n = 0;
+  const plain = (x, y, tw, th) => {
+    const s = performance.now();
+    tracer.render_tile(x, y, tw, th);
+    t.plain += performance.now() - s;
+    for (const c of tracer.last_counts()) t.plainRays += c;
+  };
+  const stats = (x, y, tw, th) => {
+    const s = performance.now();
+    tracer.stats_tile(x, y, tw, th);
+    t.stats += performance.now() - s;
+    for (const c of tracer.last_counts()) t.statsRays += c;
+  };
   for (let y = 0; y < h; y += TILE)
     for (let x = 0; x < w; x += TILE) {
-      call(x, y, Math.min(TILE, w - x), Math.min(TILE, h - y));
-      for (const c of tracer.last_counts()) rays += c;
+      const args = [x, y, Math.min(TILE, w - x), Math.min(TILE, h - y)];
+      if (n++ % 2 === 0) {
+        plain(...args);
+        stats(...args);
+      } else {
+        stats(...args);
+        plain(...args);
+      }
     }
-  return { ms: performance.now() - start, rays };
+  return t;
 }
 
 const wasmResults = [];
@@ -145,19 +168,18 @@ for (const build of wasm ? ["wasm-pkg", "wasm-pkg-simd"] : []) {
     const w = tracer.width();
     const h = tracer.height();
     // One untimed frame of each first: V8 compiles the module's hot functions on first use.
-    frame(tracer, (x, y, tw, th) => tracer.render_tile(x, y, tw, th), w, h);
-    frame(tracer, (x, y, tw, th) => tracer.stats_tile(x, y, tw, th), w, h);
+    framePair(tracer, w, h);
     const plain = [];
     const stats = [];
     for (let r = 0; r < runs; r++) {
       let p = Number.POSITIVE_INFINITY;
       let s = Number.POSITIVE_INFINITY;
       for (let f = 0; f < frames; f++) {
-        const a = frame(tracer, (x, y, tw, th) => tracer.render_tile(x, y, tw, th), w, h);
-        const b = frame(tracer, (x, y, tw, th) => tracer.stats_tile(x, y, tw, th), w, h);
-        if (a.rays !== b.rays) throw new Error(`${label} ${id}: ${a.rays} rays plain, ${b.rays} in the statistics render`);
-        p = Math.min(p, a.ms);
-        s = Math.min(s, b.ms);
+        const f = framePair(tracer, w, h);
+        if (f.plainRays !== f.statsRays)
+          throw new Error(`${label} ${id}: ${f.plainRays} rays plain, ${f.statsRays} in the statistics render`);
+        p = Math.min(p, f.plain);
+        s = Math.min(s, f.stats);
       }
       plain.push(p);
       stats.push(s);
