@@ -19,15 +19,15 @@
 
 import { errorLines } from "../core/errors";
 import { type RayTree, TERM_NAMES, type ValidationResult } from "../core/types";
-import { withFragmentField } from "../edit/sceneLink";
 import { type LoadedScene, optionsOf } from "../inspect/host";
 import { flatten } from "../inspect/treeText";
 import { el } from "../lib/dom";
 import { RenderPool } from "../render/pool";
 import { compareImages, differenceRgba } from "./abDiff";
 import type { ViewsHost } from "./host";
+import { PinKeeper } from "./pinKeeper";
 import { compareCameras, SceneB } from "./sceneB";
-import { loadPin, PIN_FRAGMENT_KEY, pinFromLink, pinLabel, type ScenePin, savePin } from "./scenePin";
+import { pinLabel } from "./scenePin";
 import type { StatsImage } from "./stats";
 import type { StatsService } from "./statsRender";
 import { diffTrees } from "./treeDiff";
@@ -95,8 +95,8 @@ export class AbPanel {
   private readonly sceneB: SceneB;
   /** Whether B's image can be compared with A's pixel by pixel (false: the sizes differ). */
   private comparable = true;
-  /** The link's pinned revision: being read, or why it was refused. */
-  private linkPin: "reading" | { error: string } | null = null;
+  /** The pinned revision: its lesson, storage and link (pinKeeper.ts). */
+  private readonly pins: PinKeeper;
 
   constructor(
     private readonly app: ViewsHost,
@@ -104,7 +104,7 @@ export class AbPanel {
     /** The main tree panel's list (A's rays get their data-diff there). */
     private readonly treeA: HTMLElement,
     /** Where pinned revisions are kept per lesson (null: only in the page). */
-    private readonly storage: Storage | null = null,
+    storage: Storage | null = null,
   ) {
     this.sceneB = new SceneB(
       () => new RenderPool({ size: Math.max(1, Math.min(4, app.workerCount)), make: () => app.makeWorker() }),
@@ -210,6 +210,8 @@ export class AbPanel {
       this.trees,
     );
 
+    // Before the panel's own watchers: it may set the lesson's stored pin right away.
+    this.pins = new PinKeeper(app, storage, () => this.update());
     const s = app.store;
     s.watch(
       (st) => st.views.ab,
@@ -230,11 +232,6 @@ export class AbPanel {
       (st) => st.tree,
       () => this.traceB(),
     );
-    // A pin belongs to its lesson: another lesson brings its own stored pin (or none).
-    s.watch(
-      (st) => st.lesson,
-      () => this.followLesson(),
-    );
     s.watch(
       (st) => st.views.pin,
       () => {
@@ -242,7 +239,7 @@ export class AbPanel {
         if (this.app.state.views.ab?.option === "scene") this.update();
       },
     );
-    this.followLesson();
+    this.showPin();
     this.update();
   }
 
@@ -269,70 +266,20 @@ export class AbPanel {
 
   /** Pins the scene in use as B and compares with it. */
   pin(): void {
-    const st = this.app.state;
-    if (!st.scene || st.sceneJson === "") return;
-    const pin: ScenePin = {
-      text: st.sceneJson,
-      lessonId: st.lesson?.id ?? null,
-      from: "pin",
-      at: Date.now(),
-    };
-    const kept = pin.lessonId === null || savePin(this.storage, pin.lessonId, pin);
-    this.dropLinkPin();
-    this.app.setViews({ pin, ab: { option: "scene", value: "pinned" } });
+    const kept = this.pins.pin();
+    if (kept === null) return;
     this.input.value = "scene:pinned";
     this.problem.hidden = true;
     if (!kept) this.pinStatus.textContent += " (too large to keep in this browser: a reload forgets it)";
   }
 
-  /**
-   * Reads the pinned revision a link carries (`#sceneb=`), checked by `validate` (the core's
-   * validator) before it is used; a refused one is reported with its reason. The link's pin is used
-   * for `lessonId` without replacing the pin stored for it.
-   */
-  async adoptLinkPin(
+  /** The pinned revision a link carries (`#sceneb=`), checked by `validate` first (PinKeeper). */
+  adoptLinkPin(
     hash: string,
     lessonId: string | null,
     validate: (text: string) => Promise<ValidationResult>,
   ): Promise<void> {
-    if (!hash.includes(`${PIN_FRAGMENT_KEY}=`)) return;
-    this.linkPin = "reading";
-    this.update();
-    const r = await pinFromLink(hash, validate);
-    if (r === null) {
-      this.linkPin = null;
-      return;
-    }
-    if ("error" in r) {
-      this.linkPin = r;
-      this.app.addUrlProblem(r.error);
-      this.dropLinkPin();
-      this.update();
-      return;
-    }
-    this.linkPin = null;
-    const now = this.app.state.lesson?.id ?? lessonId;
-    if (now !== lessonId) return;
-    this.app.setViews({ pin: { text: r.text, lessonId, from: "link", at: 0 } });
-  }
-
-  /** The stored pin of the lesson in view, unless the pin in use is already that lesson's. */
-  private followLesson(): void {
-    const lesson = this.app.state.lesson;
-    const pin = this.app.state.views.pin;
-    if (!lesson) return;
-    if (pin && pin.lessonId === lesson.id) return;
-    if (pin?.from === "link") this.dropLinkPin();
-    const stored = loadPin(this.storage, lesson.id);
-    if (stored !== pin) this.app.setViews({ pin: stored });
-    this.showPin();
-  }
-
-  /** Takes the link's #sceneb= out of the address bar (its pin is no longer the one in use). */
-  private dropLinkPin(): void {
-    if (!location.hash.includes(`${PIN_FRAGMENT_KEY}=`)) return;
-    const hash = withFragmentField(location.hash, PIN_FRAGMENT_KEY, null);
-    history.replaceState(null, "", `${location.pathname}${location.search}${hash}`);
+    return this.pins.adoptLinkPin(hash, lessonId, validate);
   }
 
   private showPin(): void {
@@ -355,8 +302,9 @@ export class AbPanel {
     }
     const pin = st.views.pin;
     if (pin) return { text: pin.text, label: pinLabel(pin) };
-    if (this.linkPin === "reading") return { missing: "Reading the pinned revision from the link…" };
-    if (this.linkPin) return { missing: `${this.linkPin.error} B has no pinned revision to show.` };
+    const link = this.pins.linkPin;
+    if (link === "reading") return { missing: "Reading the pinned revision from the link…" };
+    if (link) return { missing: `${link.error} B has no pinned revision to show.` };
     return {
       missing:
         'No revision is pinned for this lesson yet: press "Pin this scene as B" (here or under the scene editor), then edit the scene; A/B then compares the edit with the pinned revision.',
@@ -438,7 +386,8 @@ export class AbPanel {
   private updateRevision(value: SceneRevision, scene: LoadedScene, seq: number): void {
     const rev = this.revision(value);
     if ("missing" in rev) {
-      this.root.dataset.state = this.linkPin && this.linkPin !== "reading" ? "error" : "idle";
+      const link = this.pins.linkPin;
+      this.root.dataset.state = link && link !== "reading" ? "error" : "idle";
       this.images.hidden = true;
       this.trees.hidden = true;
       this.count.textContent = "";
