@@ -306,3 +306,23 @@ test("the stopping lesson's question is answered from the A/B view its link open
   await page.getByTestId("question-check").click();
   await expect(page.getByTestId("question-feedback")).toHaveAttribute("data-correct", "true");
 });
+
+test("embed mode compares a link's edited scene with the lesson's original (ab=scene:original)", async ({
+  page,
+}) => {
+  const want = cliDifference("embed-original", edit1, original);
+  expect(want).toBeGreaterThan(0);
+  await page.goto(`./?lesson=${LESSON}`);
+  const data = await page.evaluate(async (text) => {
+    const bytes = new TextEncoder().encode(text);
+    const s = new Blob([bytes]).stream().pipeThrough(new CompressionStream("deflate-raw"));
+    const out = new Uint8Array(await new Response(s).arrayBuffer());
+    return btoa(String.fromCharCode(...out))
+      .replace(/\+/g, "-")
+      .replace(/\//g, "_")
+      .replace(/=+$/, "");
+  }, edit1);
+  await page.goto(`./embed.html?lesson=${LESSON}&ab=scene:original#scene=${data}`);
+  await expect(page.getByTestId("ab-diff-count")).toHaveText(String(want), { timeout: 90_000 });
+  await expect(page.getByTestId("ab-image-diff")).toBeVisible();
+});
