@@ -340,6 +340,8 @@ export class AbPanel {
     if (ab && document.activeElement !== this.input) this.input.value = abText(ab);
     const seq = ++this.seq;
     this.showPin();
+    // B's own workers (up to 4 wasm instances) live only while two scene revisions are compared.
+    if (!ab || !isSceneAb(ab)) this.sceneB.terminate();
     if (!ab || !scene) {
       this.root.dataset.state = "idle";
       this.images.hidden = true;
