@@ -442,7 +442,7 @@ impl Locate<'_, '_> {
             Some(b'{') => {
                 self.s.eat(b'{');
                 while let Some((key, key_at)) = self.s.next_member() {
-                    let child = crate::scene::reader::join(&path, &key);
+                    let child = crate::json_reader::join(&path, &key);
                     let sub = self.narrow(run.clone(), &child);
                     if sub.is_empty() {
                         self.s.skip_value();

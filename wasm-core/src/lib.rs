@@ -10,6 +10,7 @@ mod core_types;
 pub mod diagnostics;
 pub mod geometry;
 pub mod json_locate;
+pub mod json_reader;
 pub mod meshgen;
 pub mod offset;
 pub mod optics;

@@ -2,9 +2,8 @@
 //! budget (`max_rays_per_pixel`, `max_rays_per_frame`), the ray origin offset (`epsilon` and the
 //! method), and switches that turn each shading term off.
 
-use crate::real::{max_elem, Real};
-use crate::scene::reader::{join, Reader};
-use crate::scene::Material;
+use crate::json_reader::{join, Reader};
+use crate::real::Real;
 use serde::Serialize;
 use serde_json::Value;
 
@@ -254,44 +253,6 @@ pub fn worst_pixel_rays(opts: &RenderOptions, ks: Real, kt: Real, lights: usize)
     rays * (1.0 + shadows)
 }
 
-/// `validate`'s warning for a scene that can grow exponentially: each used material that both
-/// reflects and transmits (so each of its hits casts two children) and whose weights do not decay
-/// fast enough for `min_contribution` to stop the recursion before a pixel needs more rays than
-/// its budget (`pixels`: the scene camera's image size, when it read).
-#[allow(clippy::too_many_arguments)]
-pub fn warn_growth(
-    reader: &mut Reader,
-    opts: &RenderOptions,
-    materials: &[Material],
-    names: &[String],
-    used: &[bool],
-    lights: usize,
-    pixels: Option<u64>,
-) {
-    let budget = opts.pixel_budget(pixels.unwrap_or(1));
-    for (i, m) in materials.iter().enumerate() {
-        let (ks, kt) = (max_elem(m.specular), max_elem(m.transmission));
-        if !(used.get(i).copied().unwrap_or(false) && ks > 0.0 && kt > 0.0) {
-            continue;
-        }
-        let worst = worst_pixel_rays(opts, ks, kt, lights);
-        if worst > budget as f64 {
-            reader.warn(
-                join("materials", &names[i]),
-                format!(
-                    "reflects (specular {}) and transmits (transmission {}), and its weights do \
-                     not decay below min_contribution ({}) before max_depth ({}): this scene's \
-                     rays double at every bounce, up to {:.2e} rays for one pixel; each pixel \
-                     stops at its ray budget of {budget} rays (render.max_rays_per_pixel, or its \
-                     share of render.max_rays_per_frame) and keeps the colour it has (pruned: \
-                     ray_budget)",
-                    ks, kt, opts.min_contribution, opts.max_depth, worst
-                ),
-            );
-        }
-    }
-}
-
 /// `set_options`' argument: every field optional; an absent one keeps the scene's value.
 // What `RenderOptions::apply` reads, declared for the generated TypeScript only; a test holds it
 // to `RENDER_FIELDS`/`TERM_FIELDS`.
@@ -327,7 +288,7 @@ pub fn apply_overrides(
             "options",
             format!(
                 "must be an object, found {}",
-                crate::scene::reader::type_name(&v)
+                crate::json_reader::type_name(&v)
             ),
         )]);
     }

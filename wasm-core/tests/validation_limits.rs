@@ -88,7 +88,7 @@ fn unknown_materials_among_thousands_make_a_short_capped_report() {
     .unwrap();
     let (report, peak, _) = measure(|| validate(&src));
     assert!(!report.ok);
-    let listed = raytree::scene::reader::MAX_LISTED;
+    let listed = raytree::json_reader::MAX_LISTED;
     assert_eq!(
         report.errors.len(),
         listed + 1,

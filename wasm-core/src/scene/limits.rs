@@ -15,8 +15,8 @@
 //!   (2^40) times its own size, so that the f64 coordinates of the file still place it to 1/8000
 //!   of its size before re-centring (a lesson moved 10^14 away from the origin loses pixels).
 
+use crate::json_reader::Reader;
 use crate::real::WorldV3;
-use crate::scene::reader::Reader;
 
 /// Geometry must lie within this distance (per coordinate) of the camera's eye.
 pub const MAX_DISTANCE: f64 = 1e10;

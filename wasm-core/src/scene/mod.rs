@@ -6,11 +6,11 @@
 //! precision, so a scene far from the origin loses no precision where the camera looks.
 
 pub mod box_mesh;
+mod growth;
 pub mod limits;
 pub mod mesh_check;
 mod objects;
 mod parse;
-pub mod reader;
 
 use crate::bvh::{is_bounded, Bvh};
 use crate::camera::{Camera, CameraSpec};
@@ -34,7 +34,7 @@ pub fn parse_camera(json: &str) -> Result<CameraSpec, Vec<crate::diagnostics::Di
             format!("invalid JSON: {e}"),
         )]
     })?;
-    let mut reader = reader::Reader::default();
+    let mut reader = crate::json_reader::Reader::default();
     let spec = parse::read_camera(&mut reader, &v, "camera");
     match spec {
         Some(s) if reader.errors.is_empty() => Ok(s),

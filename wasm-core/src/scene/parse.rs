@@ -3,11 +3,11 @@
 //! the tracer is handed only scenes that passed.
 
 use super::objects::{mesh_size_message, read_object, Builder, MaterialTable, MAX_MESH_ELEMENTS};
-use super::reader::{index, join, Reader};
 use super::{Light, Material, Scene};
 use crate::camera::{Camera, CameraSpec};
 use crate::diagnostics::{Diagnostic, Report};
 use crate::json_locate::{locate, oversized_mesh_arrays};
+use crate::json_reader::{index, join, Reader};
 use crate::options::RenderOptions;
 use crate::real::{to_v3, Real, WorldV3, V3};
 use serde_json::{Map, Value};
@@ -265,7 +265,7 @@ fn build(reader: &mut Reader, v: &Value) -> Option<Scene> {
 
     // Exponential growth against the ray budget (options.rs).
     let pixels = camera_spec.map(|c| c.width as u64 * c.height as u64);
-    crate::options::warn_growth(
+    super::growth::warn_growth(
         reader,
         &render,
         &materials.list,

@@ -2,9 +2,9 @@
 //! compiled as the closed 12-triangle mesh of `box_mesh`, so it is thick like any closed mesh.
 
 use super::{mesh, Builder, Head, Surface};
+use crate::json_reader::Reader;
 use crate::scene::box_mesh::box_triangles;
 use crate::scene::limits;
-use crate::scene::reader::Reader;
 use crate::scene::ObjectInfo;
 
 pub const FIELDS: &[&str] = &["type", "material", "min", "max"];

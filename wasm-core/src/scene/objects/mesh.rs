@@ -5,10 +5,10 @@
 //! and a mesh with nothing left is an error.
 
 use super::{Builder, Head, Surface};
+use crate::json_reader::{index, join, Reader};
 use crate::real::WorldV3;
 use crate::scene::limits::{self, MIN_SIZE};
 use crate::scene::mesh_check;
-use crate::scene::reader::{index, join, Reader};
 use crate::scene::ObjectInfo;
 use serde_json::{Map, Value};
 

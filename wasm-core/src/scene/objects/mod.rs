@@ -19,8 +19,8 @@ mod triangle;
 pub use builder::Builder;
 pub use mesh::{size_message as mesh_size_message, MAX_MESH_ELEMENTS};
 
-use super::reader::{index, join, Reader};
 use super::{Material, Object, ObjectInfo, ObjectType};
+use crate::json_reader::{index, join, Reader};
 use serde_json::{Map, Value};
 use std::collections::HashMap;
 

@@ -4,8 +4,8 @@
 
 use super::{Builder, Head, Surface};
 use crate::geometry::{Prim, Shape};
+use crate::json_reader::Reader;
 use crate::real::{to_v3, WorldV3};
-use crate::scene::reader::Reader;
 use crate::scene::ObjectInfo;
 
 pub const FIELDS: &[&str] = &["type", "material", "point", "normal"];

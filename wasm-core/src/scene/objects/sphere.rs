@@ -3,9 +3,9 @@
 
 use super::{Builder, Head, Surface};
 use crate::geometry::{Prim, Shape};
+use crate::json_reader::Reader;
 use crate::real::Real;
 use crate::scene::limits;
-use crate::scene::reader::Reader;
 use crate::scene::ObjectInfo;
 
 pub const FIELDS: &[&str] = &["type", "material", "center", "radius"];

@@ -3,9 +3,9 @@
 //! (`scene::limits`), is an error, not a warning: it would be the whole object.
 
 use super::{Builder, Head, Surface};
+use crate::json_reader::{index, Reader};
 use crate::real::WorldV3;
 use crate::scene::limits;
-use crate::scene::reader::{index, Reader};
 use crate::scene::ObjectInfo;
 
 pub const FIELDS: &[&str] = &["type", "material", "vertices"];
