@@ -2,8 +2,8 @@
 //! that turns any pixel's computation into its ray tree. Pure Rust: no wasm-bindgen, no I/O
 //! beyond what callers pass in. `wasm/` and `src/bin/raytree/` are thin layers over it.
 
+pub mod accel;
 pub mod bench;
-pub mod bvh;
 pub mod camera;
 #[cfg(test)]
 mod core_types;

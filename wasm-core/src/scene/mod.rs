@@ -12,7 +12,7 @@ mod objects;
 mod parse;
 pub mod reader;
 
-use crate::bvh::{is_bounded, Bvh};
+use crate::accel::{is_bounded, Bvh4};
 use crate::camera::{Camera, CameraSpec};
 use crate::geometry::{Candidate, GeomHit, Prim, Ray};
 use crate::options::RenderOptions;
@@ -137,7 +137,7 @@ pub struct Scene {
     pub object_info: Vec<ObjectInfo>,
     pub prims: Vec<Prim>,
     /// The hierarchy over the bounded primitives, when there are enough of them to pay for it.
-    pub bvh: Option<Bvh>,
+    pub bvh: Option<Bvh4>,
     /// Primitives outside the BVH (planes, or all of them without one), tested one by one.
     pub loose: Vec<u32>,
     pub render: RenderOptions,
@@ -168,7 +168,7 @@ impl Scene {
     pub fn build_accel(&mut self) {
         let bounded = self.prims.iter().filter(|p| is_bounded(&p.shape)).count();
         if bounded >= BVH_MIN_PRIMS {
-            self.bvh = Some(Bvh::build(&self.prims));
+            self.bvh = Some(Bvh4::build(&self.prims));
             self.loose = (0..self.prims.len() as u32)
                 .filter(|&i| !is_bounded(&self.prims[i as usize].shape))
                 .collect();
@@ -178,7 +178,7 @@ impl Scene {
         }
     }
 
-    /// "bvh" or "none", and the BVH's node count.
+    /// "bvh" or "none", and the BVH's node count (its 4-wide nodes).
     pub fn accel_info(&self) -> (&'static str, usize) {
         match &self.bvh {
             Some(b) => ("bvh", b.node_count()),

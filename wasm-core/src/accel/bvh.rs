@@ -121,21 +121,23 @@ impl Aabb {
 /// interior node whose left child is the next node and whose right child is `first`.
 #[derive(Debug, Clone, Copy)]
 pub struct Node {
-    min: BoxV,
-    max: BoxV,
-    first: u32,
+    pub(super) min: BoxV,
+    pub(super) max: BoxV,
+    pub(super) first: u32,
     /// As wide as `first`: a leaf of any size keeps all its primitives (a `u16` here once
     /// dropped all but the count modulo 65,536 of a leaf the SAH could not split).
-    count: u32,
+    pub(super) count: u32,
 }
 
+/// The binary tree: what the SAH build makes and `Bvh4::collapse` turns into the 4-wide tree the
+/// tracer traverses. Its own traversal stays as the reference the 4-wide one is tested against.
 #[derive(Debug, Clone)]
 pub struct Bvh {
-    nodes: Vec<Node>,
+    pub(super) nodes: Vec<Node>,
     /// Indices into the scene's `prims`, in leaf order.
-    order: Vec<u32>,
+    pub(super) order: Vec<u32>,
     /// The shapes of `order`, copied in leaf order so a leaf's tests read one contiguous run.
-    shapes: Vec<Shape>,
+    pub(super) shapes: Vec<Shape>,
 }
 
 /// The bounds of a bounded primitive; `None` for planes.
@@ -565,39 +567,6 @@ impl Bvh {
 
 #[cfg(test)]
 mod tests {
-    use crate::geometry::Ray;
-    use crate::meshgen::{icosphere, torus};
-    use crate::real::{Real, V3};
-    use crate::scene::load;
-
-    fn scene_json() -> String {
-        let (p, t) = icosphere(3, [0.0, 0.0, 0.0], 1.0);
-        let (p2, t2) = torus([2.5, 0.0, 0.0], 1.0, 0.3, 32, 12);
-        let spheres: Vec<String> = (0..40)
-            .map(|i| {
-                let a = i as f64 * 0.7;
-                format!(
-                    r#"{{"type":"sphere","center":[{},{},{}],"radius":0.2,"material":"m"}}"#,
-                    3.0 * a.cos(),
-                    (i % 5) as f64 - 2.0,
-                    3.0 * a.sin()
-                )
-            })
-            .collect();
-        format!(
-            r#"{{"camera":{{"eye":[0,0,8],"target":[0,0,0],"up":[0,1,0],"fov_y_deg":40,"width":8,"height":8}},
-            "materials":{{"m":{{"diffuse":0.5}}}},
-            "objects":[{{"type":"mesh","positions":{},"triangles":{},"material":"m"}},
-                       {{"type":"mesh","positions":{},"triangles":{},"material":"m"}},
-                       {{"type":"plane","point":[0,-3,0],"normal":[0,1,0],"material":"m"}},{}]}}"#,
-            serde_json::to_string(&p).unwrap(),
-            serde_json::to_string(&t).unwrap(),
-            serde_json::to_string(&p2).unwrap(),
-            serde_json::to_string(&t2).unwrap(),
-            spheres.join(",")
-        )
-    }
-
     /// Up to 2^23 primitives the median depth is the fixed 40 (the trees of every scene so far are
     /// unchanged); past it, it drops so that 40 SAH levels plus the halvings by count to leaves of
     /// `MAX_LEAF` never outgrow the traversal stack, whatever the count.
@@ -628,107 +597,5 @@ mod tests {
                 median_depth(n)
             );
         }
-    }
-
-    /// The BVH must give exactly the brute-force answer: same primitive, same t, same any-hit.
-    #[test]
-    fn bvh_agrees_with_brute_force_on_random_rays() {
-        let mut scene = load(&scene_json()).unwrap().scene;
-        assert!(scene.bvh.is_some(), "this scene is large enough for a BVH");
-        let with_bvh = scene.clone();
-        scene.bvh = None;
-        scene.loose = (0..scene.prims.len() as u32).collect();
-        let mut rng = crate::test_rng::Rng::new(0x9E3779B97F4A7C15u64);
-        let mut rnd = || rng.signed();
-        let mut hits = 0;
-        for _ in 0..20_000 {
-            let o =
-                V3::new(rnd() as Real, rnd() as Real, rnd() as Real) * 6.0 - V3::new(0.0, 0.0, 8.0);
-            let d = V3::new(rnd() as Real, rnd() as Real, rnd() as Real).normalize();
-            let ray = Ray { origin: o, dir: d };
-            let a = scene.closest_hit(&ray, Real::INFINITY);
-            let b = with_bvh.closest_hit(&ray, Real::INFINITY);
-            assert_eq!(
-                a.map(|h| (h.1, h.0.t)),
-                b.map(|h| (h.1, h.0.t)),
-                "ray {ray:?}"
-            );
-            assert_eq!(
-                scene.any_hit(&ray, 5.0),
-                with_bvh.any_hit(&ray, 5.0),
-                "ray {ray:?}"
-            );
-            hits += a.is_some() as usize;
-        }
-        assert!(hits > 2_000, "too few hits ({hits}) to test anything");
-    }
-
-    /// Rays with exact zero direction components (infinite `1/d`) whose origins lie exactly on
-    /// box planes (vertex and sphere-bound coordinates): the slab test's 0·∞ case must not cull.
-    #[test]
-    fn bvh_agrees_with_brute_force_on_axis_parallel_rays_on_box_planes() {
-        use crate::geometry::Shape;
-        let mut scene = load(&scene_json()).unwrap().scene;
-        let with_bvh = scene.clone();
-        scene.bvh = None;
-        scene.loose = (0..scene.prims.len() as u32).collect();
-        // Coordinates of box planes: every vertex coordinate and sphere bound.
-        let mut planes: Vec<V3> = Vec::new();
-        for p in &scene.prims {
-            match p.shape {
-                Shape::Triangle { p, .. } => planes.extend(p),
-                Shape::Sphere { center, radius } => {
-                    planes.push(center - V3::splat(radius));
-                    planes.push(center + V3::splat(radius));
-                }
-                Shape::Plane { .. } => {}
-            }
-        }
-        let dirs = [
-            V3::X,
-            -V3::X,
-            V3::Y,
-            -V3::Y,
-            V3::Z,
-            -V3::Z,
-            V3::new(1.0, 1.0, 0.0).normalize(),
-            V3::new(0.0, -1.0, 1.0).normalize(),
-            V3::new(1.0, 0.0, -1.0).normalize(),
-        ];
-        let mut hits = 0;
-        for (i, v) in planes.iter().enumerate().step_by(7) {
-            for (k, &dir) in dirs.iter().enumerate() {
-                // Start well outside along the ray so it crosses the geometry, keeping the plane
-                // coordinate(s) of the zero direction components exact.
-                let origin = *v - dir * 10.0;
-                let origin = V3::new(
-                    if dir.x == 0.0 { v.x } else { origin.x },
-                    if dir.y == 0.0 { v.y } else { origin.y },
-                    if dir.z == 0.0 { v.z } else { origin.z },
-                );
-                let ray = Ray { origin, dir };
-                let a = scene.closest_hit(&ray, Real::INFINITY);
-                let b = with_bvh.closest_hit(&ray, Real::INFINITY);
-                // Through a shared vertex several triangles are hit at the same point
-                // (watertight), each t rounded its own way: which one is reported may differ,
-                // by an ulp or two of t; that a hit is found may not.
-                match (a, b) {
-                    (Some((ha, _)), Some((hb, _))) => {
-                        assert!(
-                            (ha.t - hb.t).abs() <= 4.0 * Real::EPSILON * ha.t,
-                            "ray {ray:?}: {a:?} vs {b:?}"
-                        )
-                    }
-                    (a, b) => assert_eq!(a.is_some(), b.is_some(), "ray {i}/{k} {ray:?}"),
-                }
-                assert_eq!(
-                    scene.any_hit(&ray, 30.0),
-                    with_bvh.any_hit(&ray, 30.0),
-                    "ray {ray:?}"
-                );
-                hits += a.is_some() as usize;
-            }
-        }
-        assert!(hits > 100, "too few hits ({hits}) to test anything");
     }
 }

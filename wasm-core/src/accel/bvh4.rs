@@ -1,0 +1,130 @@
+//! The 4-wide BVH the tracer traverses: the binary SAH tree (`bvh.rs`) collapsed so each node
+//! holds up to four children's boxes side by side (`Boxes4`), tested in one 4-lane slab test
+//! (`slab4.rs`). The collapse keeps the SAH build's boxes and leaves as they are; it only removes
+//! binary levels: a node's children start as the binary node's two, and while fewer than four,
+//! the child with the largest surface area that is an inner node is replaced by its two children
+//! (the bigger a box, the likelier a ray enters it, so its level is the one most worth skipping).
+//! Leaves and their shapes keep the binary tree's leaf order.
+
+use super::bvh::{Bvh, Node};
+use super::slab4::Boxes4;
+use crate::geometry::Shape;
+use crate::real::{to_world, Real, V3};
+
+/// One child of a `Node4`: an inner node (`count == 0`; `index` into `Bvh4::nodes`) or a leaf of
+/// `count` shapes from `index` (into `Bvh4::shapes`).
+#[derive(Debug, Clone, Copy)]
+pub struct Child {
+    pub index: u32,
+    pub count: u32,
+}
+
+/// Up to four children: lanes `0..n` of `boxes` and `child` are used.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(16))]
+pub struct Node4 {
+    pub boxes: Boxes4,
+    pub child: [Child; 4],
+    /// Children in use (1 to 4); `lanes` is the mask of their lanes.
+    pub n: u32,
+    pub lanes: u32,
+}
+
+#[derive(Debug, Clone)]
+pub struct Bvh4 {
+    /// Node 0 is the root (for a binary tree that is one leaf: one node with that leaf as its
+    /// only child, so the root's box is tested like any other).
+    pub(super) nodes: Vec<Node4>,
+    /// Indices into the scene's `prims`, in leaf order.
+    pub(super) order: Vec<u32>,
+    /// The shapes of `order`, in leaf order: a leaf's tests read one contiguous run.
+    pub(super) shapes: Vec<Shape>,
+}
+
+/// A binary node's surface area in f64 (finite for every finite box), for the collapse's choice.
+fn area(node: &Node) -> f64 {
+    let d = to_world(V3::from(node.max)) - to_world(V3::from(node.min));
+    2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+}
+
+impl Bvh4 {
+    /// Builds the binary SAH tree over the bounded primitives among `prims` (the caller keeps
+    /// the unbounded ones) and collapses it.
+    pub fn build(prims: &[crate::geometry::Prim]) -> Bvh4 {
+        Bvh4::collapse(Bvh::build(prims))
+    }
+
+    /// The 4-wide form of `bin` (which must have at least one node).
+    pub fn collapse(bin: Bvh) -> Bvh4 {
+        let mut out = Bvh4 {
+            nodes: Vec::with_capacity(bin.nodes.len() / 2 + 1),
+            order: Vec::new(),
+            shapes: Vec::new(),
+        };
+        if !bin.nodes.is_empty() {
+            out.collapse_node(&bin.nodes, 0);
+        }
+        out.order = bin.order;
+        out.shapes = bin.shapes;
+        out
+    }
+
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Makes the 4-wide node for binary node `b` and, depth-first, those below it; returns its
+    /// index. The recursion is as deep as the binary tree (under 64 levels: `bvh.rs`).
+    fn collapse_node(&mut self, bin: &[Node], b: usize) -> u32 {
+        let is_leaf = |k: usize| bin[k].count > 0;
+        let mut kids: Vec<usize> = if is_leaf(b) {
+            vec![b]
+        } else {
+            vec![b + 1, bin[b].first as usize]
+        };
+        while kids.len() < 4 {
+            // The inner child with the largest area; the first of equals.
+            let mut pick: Option<(usize, f64)> = None;
+            for (i, &k) in kids.iter().enumerate() {
+                if !is_leaf(k) && pick.is_none_or(|(_, a)| area(&bin[k]) > a) {
+                    pick = Some((i, area(&bin[k])));
+                }
+            }
+            let Some((i, _)) = pick else { break };
+            let k = kids[i];
+            kids[i] = k + 1;
+            kids.insert(i + 1, bin[k].first as usize);
+        }
+        let index = self.nodes.len();
+        self.nodes.push(Node4 {
+            boxes: Boxes4 {
+                min: [[Real::INFINITY; 4]; 3],
+                max: [[Real::NEG_INFINITY; 4]; 3],
+            },
+            child: [Child { index: 0, count: 0 }; 4],
+            n: kids.len() as u32,
+            lanes: (1u32 << kids.len()) - 1,
+        });
+        for (lane, &k) in kids.iter().enumerate() {
+            let (lo, hi) = (V3::from(bin[k].min), V3::from(bin[k].max));
+            let child = if is_leaf(k) {
+                Child {
+                    index: bin[k].first,
+                    count: bin[k].count,
+                }
+            } else {
+                Child {
+                    index: self.collapse_node(bin, k),
+                    count: 0,
+                }
+            };
+            let node = &mut self.nodes[index];
+            for axis in 0..3 {
+                node.boxes.min[axis][lane] = lo[axis];
+                node.boxes.max[axis][lane] = hi[axis];
+            }
+            node.child[lane] = child;
+        }
+        index as u32
+    }
+}

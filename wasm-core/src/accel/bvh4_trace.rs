@@ -1,0 +1,193 @@
+//! Closest-hit and any-hit traversal of the 4-wide BVH. At each node the four children's boxes
+//! are tested at once (`slab4::entries`, with `t_max` the nearest hit so far); the children
+//! entered are stacked farthest first, so the nearest is visited next (among equal entry
+//! distances, the lower lane first), and a stacked child is skipped when popped if a hit nearer
+//! than its entry distance has been found since. A shape is accepted only if strictly nearer
+//! than the best so far, so among equally near shapes the first visited is reported — the same
+//! one on every platform, since every platform visits in the same order (invariant 9).
+
+use std::mem::MaybeUninit;
+
+use super::bvh4::{Bvh4, Child, Node4};
+use super::slab4::{self, Entries, SlabRay};
+use crate::geometry::{triangle::Shear, Candidate, Ray};
+use crate::real::{Real, V3};
+
+/// Stack entries at most: a node stacks at most 3 siblings of the child it descends into, and
+/// the tree is under 64 levels deep (the binary tree's bound, `bvh.rs`; collapsing only removes
+/// levels), so 3·64 + 4 entries always suffice.
+const STACK: usize = 196;
+
+/// The ray as the traversal reads it.
+struct Traced<'r> {
+    ray: &'r Ray,
+    slab: SlabRay,
+    inv_dir: V3,
+    conservative: bool,
+    /// The triangle test's per-ray shear, made at the first triangle met.
+    shear: Option<Shear>,
+}
+
+impl Traced<'_> {
+    /// The node's entered children: the 4-lane test for a finite `inv_dir` (`FINITE`), else the
+    /// careful lane-by-lane one; lanes beyond the node's children masked off.
+    #[inline(always)]
+    fn enter<const FINITE: bool>(&self, node: &Node4, t_max: Real) -> Entries {
+        let mut e = if FINITE {
+            slab4::entries(&node.boxes, &self.slab, t_max)
+        } else {
+            slab4::entries_careful(&node.boxes, self.ray.origin, self.inv_dir, t_max)
+        };
+        e.hit &= node.lanes;
+        e
+    }
+}
+
+impl Bvh4 {
+    fn traced<'r>(ray: &'r Ray, conservative: bool) -> Option<Traced<'r>> {
+        if !(ray.origin.is_finite() && ray.dir.is_finite()) {
+            return None;
+        }
+        let inv_dir = V3::ONE / ray.dir;
+        Some(Traced {
+            ray,
+            slab: SlabRay::new(ray.origin, inv_dir),
+            inv_dir,
+            conservative,
+            shear: None,
+        })
+    }
+
+    /// The nearest candidate among the BVH's primitives with `t < t_max`, and its primitive.
+    #[inline]
+    pub fn closest(&self, ray: &Ray, t_max: Real, conservative: bool) -> Option<(Candidate, u32)> {
+        let mut tr = Self::traced(ray, conservative)?;
+        if self.nodes.is_empty() {
+            return None;
+        }
+        if tr.inv_dir.is_finite() {
+            self.closest_with::<true>(&mut tr, t_max)
+        } else {
+            self.closest_with::<false>(&mut tr, t_max)
+        }
+    }
+
+    #[inline(always)]
+    fn closest_with<const FINITE: bool>(
+        &self,
+        tr: &mut Traced,
+        t_max: Real,
+    ) -> Option<(Candidate, u32)> {
+        let mut best: Option<(Candidate, u32)> = None;
+        let mut t_best = t_max;
+        // Not zero-filled (a `memset` per ray): entries below `sp` are written before read.
+        let mut stack = [MaybeUninit::<(Child, Real)>::uninit(); STACK];
+        let mut sp = 0usize;
+        let mut index = 0usize;
+        loop {
+            let node = &self.nodes[index];
+            let e = tr.enter::<FINITE>(node, t_best);
+            // The entered lanes by entry distance, nearest first; stable, so equal distances keep
+            // lane order.
+            let mut near = [(0.0 as Real, 0u32); 4];
+            let mut k = 0;
+            let mut bits = e.hit;
+            while bits != 0 {
+                let lane = bits.trailing_zeros();
+                bits &= bits - 1;
+                let t = e.t[lane as usize];
+                let mut j = k;
+                while j > 0 && near[j - 1].0 > t {
+                    near[j] = near[j - 1];
+                    j -= 1;
+                }
+                near[j] = (t, lane);
+                k += 1;
+            }
+            for &(t, lane) in near[..k].iter().rev() {
+                stack[sp] = MaybeUninit::new((node.child[lane as usize], t));
+                sp += 1;
+            }
+            // Pop until an inner node to descend into, testing the leaves on the way.
+            loop {
+                if sp == 0 {
+                    return best;
+                }
+                sp -= 1;
+                // SAFETY: `stack[sp]` was written by the push that raised `sp` above it.
+                let (child, t) = unsafe { stack[sp].assume_init() };
+                if !(t <= t_best) {
+                    continue;
+                }
+                if child.count == 0 {
+                    index = child.index as usize;
+                    break;
+                }
+                let first = child.index as usize;
+                let last = first + child.count as usize;
+                for (j, shape) in self.shapes[first..last].iter().enumerate() {
+                    if let Some(h) =
+                        shape.candidate_sheared(tr.ray, &mut tr.shear, t_best, tr.conservative)
+                    {
+                        t_best = h.t;
+                        best = Some((h, self.order[first + j]));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether any BVH primitive lies on the ray with `t < t_max`; stops at the first found.
+    #[inline]
+    pub fn any_hit(&self, ray: &Ray, t_max: Real, conservative: bool) -> bool {
+        let Some(mut tr) = Self::traced(ray, conservative) else {
+            return false;
+        };
+        if self.nodes.is_empty() {
+            return false;
+        }
+        if tr.inv_dir.is_finite() {
+            self.any_hit_with::<true>(&mut tr, t_max)
+        } else {
+            self.any_hit_with::<false>(&mut tr, t_max)
+        }
+    }
+
+    #[inline(always)]
+    fn any_hit_with<const FINITE: bool>(&self, tr: &mut Traced, t_max: Real) -> bool {
+        let mut stack = [MaybeUninit::<Child>::uninit(); STACK];
+        let mut sp = 0usize;
+        let mut index = 0usize;
+        loop {
+            let node = &self.nodes[index];
+            let mut bits = tr.enter::<FINITE>(node, t_max).hit;
+            while bits != 0 {
+                let lane = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                stack[sp] = MaybeUninit::new(node.child[lane]);
+                sp += 1;
+            }
+            loop {
+                if sp == 0 {
+                    return false;
+                }
+                sp -= 1;
+                // SAFETY: `stack[sp]` was written by the push that raised `sp` above it.
+                let child = unsafe { stack[sp].assume_init() };
+                if child.count == 0 {
+                    index = child.index as usize;
+                    break;
+                }
+                let first = child.index as usize;
+                for shape in &self.shapes[first..first + child.count as usize] {
+                    if shape
+                        .candidate_sheared(tr.ray, &mut tr.shear, t_max, tr.conservative)
+                        .is_some()
+                    {
+                        return true;
+                    }
+                }
+            }
+        }
+    }
+}
