@@ -8,6 +8,7 @@
 
 use super::bvh::{Bvh, Node};
 use super::slab4::Boxes4;
+use crate::geometry::triangle4::{self, Tri4};
 use crate::geometry::Shape;
 use crate::real::{to_world, Real, V3};
 
@@ -17,7 +18,12 @@ use crate::real::{to_world, Real, V3};
 pub struct Child {
     pub index: u32,
     pub count: u32,
+    /// For a leaf of triangles only, where packs are built (`triangle4::ENABLED`): its first
+    /// pack in `Bvh4::packs` (`count.div_ceil(4)` of them, in the leaf's order); else `NO_PACKS`.
+    pub packs: u32,
 }
+
+pub const NO_PACKS: u32 = u32::MAX;
 
 /// Up to four children: lanes `0..n` of `boxes` and `child` are used.
 #[derive(Debug, Clone, Copy)]
@@ -39,6 +45,8 @@ pub struct Bvh4 {
     pub(super) order: Vec<u32>,
     /// The shapes of `order`, in leaf order: a leaf's tests read one contiguous run.
     pub(super) shapes: Vec<Shape>,
+    /// The triangles of the leaves of triangles, four to a pack (`Child::packs`).
+    pub(super) packs: Vec<Tri4>,
 }
 
 /// A binary node's surface area in f64 (finite for every finite box), for the collapse's choice.
@@ -60,9 +68,10 @@ impl Bvh4 {
             nodes: Vec::with_capacity(bin.nodes.len() / 2 + 1),
             order: Vec::new(),
             shapes: Vec::new(),
+            packs: Vec::new(),
         };
         if !bin.nodes.is_empty() {
-            out.collapse_node(&bin.nodes, 0);
+            out.collapse_node(&bin.nodes, &bin.shapes, 0);
         }
         out.order = bin.order;
         out.shapes = bin.shapes;
@@ -75,7 +84,7 @@ impl Bvh4 {
 
     /// Makes the 4-wide node for binary node `b` and, depth-first, those below it; returns its
     /// index. The recursion is as deep as the binary tree (under 64 levels: `bvh.rs`).
-    fn collapse_node(&mut self, bin: &[Node], b: usize) -> u32 {
+    fn collapse_node(&mut self, bin: &[Node], shapes: &[Shape], b: usize) -> u32 {
         let is_leaf = |k: usize| bin[k].count > 0;
         let mut kids: Vec<usize> = if is_leaf(b) {
             vec![b]
@@ -101,7 +110,11 @@ impl Bvh4 {
                 min: [[Real::INFINITY; 4]; 3],
                 max: [[Real::NEG_INFINITY; 4]; 3],
             },
-            child: [Child { index: 0, count: 0 }; 4],
+            child: [Child {
+                index: 0,
+                count: 0,
+                packs: NO_PACKS,
+            }; 4],
             n: kids.len() as u32,
             lanes: (1u32 << kids.len()) - 1,
         });
@@ -111,11 +124,13 @@ impl Bvh4 {
                 Child {
                     index: bin[k].first,
                     count: bin[k].count,
+                    packs: self.pack_leaf(shapes, bin[k].first, bin[k].count),
                 }
             } else {
                 Child {
-                    index: self.collapse_node(bin, k),
+                    index: self.collapse_node(bin, shapes, k),
                     count: 0,
+                    packs: NO_PACKS,
                 }
             };
             let node = &mut self.nodes[index];
@@ -126,5 +141,24 @@ impl Bvh4 {
             node.child[lane] = child;
         }
         index as u32
+    }
+
+    /// The packs of the leaf of `count` shapes from `first`, if packs are built here and the
+    /// leaf holds triangles only; their first index, else `NO_PACKS`.
+    fn pack_leaf(&mut self, shapes: &[Shape], first: u32, count: u32) -> u32 {
+        let leaf = &shapes[first as usize..(first + count) as usize];
+        let tris: Vec<[V3; 3]> = leaf
+            .iter()
+            .filter_map(|s| match *s {
+                Shape::Triangle { p, .. } => Some(p),
+                _ => None,
+            })
+            .collect();
+        if !triangle4::ENABLED || tris.len() != leaf.len() {
+            return NO_PACKS;
+        }
+        let index = self.packs.len() as u32;
+        self.packs.extend(tris.chunks(4).map(Tri4::new));
+        index
     }
 }

@@ -8,9 +8,9 @@
 
 use std::mem::MaybeUninit;
 
-use super::bvh4::{Bvh4, Child, Node4};
+use super::bvh4::{Bvh4, Child, Node4, NO_PACKS};
 use super::slab4::{self, Entries, SlabRay};
-use crate::geometry::{triangle::Shear, Candidate, Ray};
+use crate::geometry::{triangle::Shear, triangle4, Candidate, Ray, Shape};
 use crate::real::{Real, V3};
 
 /// Stack entries at most: a node stacks at most 3 siblings of the child it descends into, and
@@ -44,6 +44,30 @@ impl Traced<'_> {
 }
 
 impl Bvh4 {
+    /// The packs of a leaf of triangles: (pack index, index of its first triangle in `shapes`,
+    /// mask of its lanes in use).
+    #[inline(always)]
+    fn packs_of(child: Child) -> impl Iterator<Item = (usize, usize, u32)> {
+        let (first, count, packs) = (
+            child.index as usize,
+            child.count as usize,
+            child.packs as usize,
+        );
+        (0..count.div_ceil(4)).map(move |j| {
+            let n = (count - 4 * j).min(4);
+            (packs + j, first + 4 * j, (1u32 << n) - 1)
+        })
+    }
+
+    /// The vertices of shape `i`, a triangle (in a leaf with packs).
+    #[inline(always)]
+    fn triangle(&self, i: usize) -> [V3; 3] {
+        match self.shapes[i] {
+            Shape::Triangle { p, .. } => p,
+            _ => unreachable!("a leaf with packs holds triangles only"),
+        }
+    }
+
     fn traced<'r>(ray: &'r Ray, conservative: bool) -> Option<Traced<'r>> {
         if !(ray.origin.is_finite() && ray.dir.is_finite()) {
             return None;
@@ -104,26 +128,61 @@ impl Bvh4 {
                 near[j] = (t, lane);
                 k += 1;
             }
-            for &(t, lane) in near[..k].iter().rev() {
-                stack[sp] = MaybeUninit::new((node.child[lane as usize], t));
-                sp += 1;
+            // The nearest goes on without the stack; the others are stacked farthest first.
+            let mut next = None;
+            if k > 0 {
+                for &(t, lane) in near[1..k].iter().rev() {
+                    stack[sp] = MaybeUninit::new((node.child[lane as usize], t));
+                    sp += 1;
+                }
+                next = Some(node.child[near[0].1 as usize]);
             }
-            // Pop until an inner node to descend into, testing the leaves on the way.
+            // Until an inner node to descend into, testing the leaves on the way.
             loop {
-                if sp == 0 {
-                    return best;
-                }
-                sp -= 1;
-                // SAFETY: `stack[sp]` was written by the push that raised `sp` above it.
-                let (child, t) = unsafe { stack[sp].assume_init() };
-                if !(t <= t_best) {
-                    continue;
-                }
+                let child = match next.take() {
+                    Some(child) => child,
+                    None => {
+                        if sp == 0 {
+                            return best;
+                        }
+                        sp -= 1;
+                        // SAFETY: `stack[sp]` was written by the push that raised `sp` above it.
+                        let (child, t) = unsafe { stack[sp].assume_init() };
+                        if !(t <= t_best) {
+                            continue;
+                        }
+                        child
+                    }
+                };
                 if child.count == 0 {
                     index = child.index as usize;
                     break;
                 }
                 let first = child.index as usize;
+                if triangle4::ENABLED && child.packs != NO_PACKS {
+                    let shear = *tr.shear.get_or_insert_with(|| Shear::new(tr.ray.dir));
+                    for (j, base, lanes) in Self::packs_of(child) {
+                        let t_now = t_best;
+                        let pack = &self.packs[j];
+                        let tri = |lane: usize| self.triangle(base + lane);
+                        let (ray, conservative) = (tr.ray, tr.conservative);
+                        triangle4::test(
+                            pack,
+                            lanes,
+                            ray,
+                            &shear,
+                            t_now,
+                            conservative,
+                            tri,
+                            |l, h| {
+                                t_best = h.t;
+                                best = Some((h, self.order[base + l]));
+                                Some(h.t)
+                            },
+                        );
+                    }
+                    continue;
+                }
                 let last = first + child.count as usize;
                 for (j, shape) in self.shapes[first..last].iter().enumerate() {
                     if let Some(h) =
@@ -179,6 +238,27 @@ impl Bvh4 {
                     break;
                 }
                 let first = child.index as usize;
+                if triangle4::ENABLED && child.packs != NO_PACKS {
+                    let shear = *tr.shear.get_or_insert_with(|| Shear::new(tr.ray.dir));
+                    for (j, base, lanes) in Self::packs_of(child) {
+                        let tri = |lane: usize| self.triangle(base + lane);
+                        let (ray, conservative) = (tr.ray, tr.conservative);
+                        let pack = &self.packs[j];
+                        if triangle4::test(
+                            pack,
+                            lanes,
+                            ray,
+                            &shear,
+                            t_max,
+                            conservative,
+                            tri,
+                            |_, _| None,
+                        ) {
+                            return true;
+                        }
+                    }
+                    continue;
+                }
                 for shape in &self.shapes[first..first + child.count as usize] {
                     if shape
                         .candidate_sheared(tr.ray, &mut tr.shear, t_max, tr.conservative)

@@ -219,7 +219,7 @@ mod tests {
     /// boxes the ray starts in, flat boxes and rays grazing a face.
     #[test]
     fn the_lanes_compute_what_the_scalar_reference_computes() {
-        let mut rng = crate::test_rng::Rng::new(0x5EED_0004u64);
+        let mut rng = crate::test_rng::Rng::new(0x5EED_0004_u64);
         let mut rnd = || rng.signed() as Real;
         let mut hits = 0;
         for i in 0..100_000 {

@@ -183,7 +183,7 @@ fn random_prims(rng: &mut crate::test_rng::Rng, n: usize) -> (Vec<Prim>, Vec<V3>
 /// order, and the first of equally near shapes is kept.
 #[test]
 fn the_4_wide_tree_agrees_with_the_binary_tree() {
-    let mut rng = crate::test_rng::Rng::new(0xB4_5EEDu64);
+    let mut rng = crate::test_rng::Rng::new(0xB45EED_u64);
     let (mut hits, mut ties) = (0, 0);
     for scene in 0..12 {
         let n = [9, 40, 300, 2000][scene % 4];

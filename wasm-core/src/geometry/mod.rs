@@ -4,6 +4,7 @@
 pub mod plane;
 pub mod sphere;
 pub mod triangle;
+pub mod triangle4;
 
 use crate::real::{Real, V3};
 

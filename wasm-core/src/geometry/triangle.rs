@@ -47,6 +47,12 @@ pub struct Shear {
 }
 
 impl Shear {
+    /// The axes that become x, y and z, and the shear `(sx, sy, sz)`.
+    #[inline(always)]
+    pub(crate) fn axes(&self) -> ([usize; 3], [Real; 3]) {
+        ([self.kx, self.ky, self.kz], [self.sx, self.sy, self.sz])
+    }
+
     #[inline]
     pub fn new(dir: V3) -> Shear {
         let d_abs = dir.abs();
@@ -129,12 +135,50 @@ pub fn candidate_sheared(
     p1t.z *= sz;
     p2t.z *= sz;
     let t_scaled = e0 * p0t.z + e1 * p1t.z + e2 * p2t.z;
-    if det < 0.0 && !(t_scaled < 0.0 && t_scaled > t_max * det) {
+    if !within(t_scaled, det, t_max) {
         return None;
     }
-    if det > 0.0 && !(t_scaled > 0.0 && t_scaled < t_max * det) {
-        return None;
-    }
+    accept(
+        ray,
+        p,
+        &Sheared {
+            p: [p0t, p1t, p2t],
+            e: [e0, e1, e2],
+            det,
+            t_scaled,
+        },
+        conservative,
+    )
+}
+
+/// The `0 < t < t_max` test on the scaled `t` (before the division by `det`). For a fixed
+/// `t_scaled` and `det` it passes for every `t_max` above one that passes (rounding is monotone),
+/// which lets the 4-wide test (`triangle4.rs`) pre-filter with the best distance before a leaf
+/// and re-check each lane with the best distance at its turn.
+#[inline(always)]
+pub(crate) fn within(t_scaled: Real, det: Real, t_max: Real) -> bool {
+    !(det < 0.0 && !(t_scaled < 0.0 && t_scaled > t_max * det))
+        && !(det > 0.0 && !(t_scaled > 0.0 && t_scaled < t_max * det))
+}
+
+/// A triangle that passed the edge tests for a ray: its vertices in the sheared frame (x and y
+/// sheared, z scaled by `sz`), the edge functions, `det` (their sum) and the scaled `t`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sheared {
+    pub p: [V3; 3],
+    pub e: [Real; 3],
+    pub det: Real,
+    pub t_scaled: Real,
+}
+
+/// The rest of the watertight test once `within(t_scaled, det, t_max)` holds: the division by
+/// `det`, the degenerate-triangle test and, if `conservative`, the conservative `t > 0` test.
+/// `p` are the triangle's vertices (for `certainly_ahead`).
+#[inline(always)]
+pub(crate) fn accept(ray: &Ray, p: &[V3; 3], s: &Sheared, conservative: bool) -> Option<Candidate> {
+    let [p0t, p1t, p2t] = s.p;
+    let [e0, e1, e2] = s.e;
+    let (det, t_scaled) = (s.det, s.t_scaled);
     let inv_det = 1.0 / det;
     let (b0, b1, b2) = (e0 * inv_det, e1 * inv_det, e2 * inv_det);
     let t = t_scaled * inv_det;
