@@ -6,10 +6,10 @@
 // size are shown but not compared.
 import { execFileSync } from "node:child_process";
 import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
-import type { Browser, ConsoleMessage, Page } from "@playwright/test";
+import type { Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import { expect, test, waitRendered } from "./fixtures";
-import { ensureCli, repo, setSceneText } from "./helpers";
+import { differingPixels, ensureCli, freshPage, repo, setSceneText } from "./helpers";
 
 const LESSON = "transmission";
 const original = readFileSync(`${repo}/lessons/${LESSON}/scene.json`, "utf8");
@@ -32,14 +32,7 @@ function cliDifference(name: string, a: string, b: string): number {
   const pa = render("a", a);
   const pb = render("b", b);
   expect([pa.width, pa.height]).toEqual([pb.width, pb.height]);
-  let count = 0;
-  for (let i = 0; i < pa.width * pa.height; i++) {
-    let d = 0;
-    for (let k = 0; k < 3; k++)
-      d = Math.max(d, Math.abs((pa.data[i * 4 + k] ?? 0) - (pb.data[i * 4 + k] ?? 0)));
-    if (d > 1) count++;
-  }
-  return count;
+  return differingPixels(pa, pb);
 }
 
 async function applyScene(page: Page, text: string): Promise<void> {
@@ -63,18 +56,6 @@ const marks = (page: Page, list: string) =>
   page
     .locator(`[data-testid=${list}] [data-testid=ray-node]`)
     .evaluateAll((els) => els.map((e) => e.getAttribute("data-diff")));
-
-/** A page in a fresh browser context (no storage of the first), failing on its own console errors. */
-async function freshPage(browser: Browser): Promise<{ page: Page; errors: string[]; done(): Promise<void> }> {
-  const context = await browser.newContext({ viewport: { width: 1440, height: 1000 } });
-  const page = await context.newPage();
-  const errors: string[] = [];
-  page.on("console", (m: ConsoleMessage) => {
-    if (m.type() === "error") errors.push(m.text());
-  });
-  page.on("pageerror", (e) => errors.push(e.message));
-  return { page, errors, done: () => context.close() };
-}
 
 test("an edit against the lesson's original, then against a pinned revision, counts what the CLI counts; the link reopens it", async ({
   page,

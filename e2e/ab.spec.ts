@@ -5,7 +5,7 @@ import { execFileSync } from "node:child_process";
 import { mkdirSync, readFileSync } from "node:fs";
 import { PNG } from "pngjs";
 import { expect, test, waitRendered } from "./fixtures";
-import { ensureCli, repo } from "./helpers";
+import { differingPixels, ensureCli, repo } from "./helpers";
 
 /** Pixels of two CLI renders (--max-depth a and b) differing by more than one level in any channel. */
 function cliDifference(lesson: string, a: number, b: number): number {
@@ -25,14 +25,7 @@ function cliDifference(lesson: string, a: number, b: number): number {
   };
   const pa = render(a);
   const pb = render(b);
-  let count = 0;
-  for (let i = 0; i < pa.width * pa.height; i++) {
-    let d = 0;
-    for (let k = 0; k < 3; k++)
-      d = Math.max(d, Math.abs((pa.data[i * 4 + k] ?? 0) - (pb.data[i * 4 + k] ?? 0)));
-    if (d > 1) count++;
-  }
-  return count;
+  return differingPixels(pa, pb);
 }
 
 test("A/B max_depth 5 vs 1 on the reflection lesson counts the pixels two CLI renders differ in", async ({

@@ -3,7 +3,7 @@ import { execFileSync } from "node:child_process";
 import { existsSync, mkdirSync, readFileSync } from "node:fs";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
-import type { Page } from "@playwright/test";
+import type { Browser, ConsoleMessage, Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import type { SceneInfo, Vec3 } from "../web/src/core/types";
 import { pixelOf } from "../web/src/inspect/camera";
@@ -123,4 +123,34 @@ export async function setSceneText(page: Page, text: string): Promise<void> {
     data.setData("text/plain", t);
     el.dispatchEvent(new ClipboardEvent("paste", { clipboardData: data, bubbles: true, cancelable: true }));
   }, text);
+}
+
+/**
+ * Pixels of two images of one size that differ by more than one 8-bit level in any channel: the
+ * page's A/B rule (views/abDiff.ts), applied to the CLI's renders.
+ */
+export function differingPixels(pa: PNG, pb: PNG): number {
+  if (pa.width !== pb.width || pa.height !== pb.height) throw new Error("images of different sizes");
+  let count = 0;
+  for (let i = 0; i < pa.width * pa.height; i++) {
+    let d = 0;
+    for (let k = 0; k < 3; k++)
+      d = Math.max(d, Math.abs((pa.data[i * 4 + k] ?? 0) - (pb.data[i * 4 + k] ?? 0)));
+    if (d > 1) count++;
+  }
+  return count;
+}
+
+/** A page in a fresh browser context (no storage of the first), failing on its own console errors. */
+export async function freshPage(
+  browser: Browser,
+): Promise<{ page: Page; errors: string[]; done(): Promise<void> }> {
+  const context = await browser.newContext({ viewport: { width: 1440, height: 1000 } });
+  const page = await context.newPage();
+  const errors: string[] = [];
+  page.on("console", (m: ConsoleMessage) => {
+    if (m.type() === "error") errors.push(m.text());
+  });
+  page.on("pageerror", (e) => errors.push(e.message));
+  return { page, errors, done: () => context.close() };
 }

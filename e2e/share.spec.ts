@@ -7,9 +7,9 @@ import { readFileSync } from "node:fs";
 import { createServer, type Server } from "node:http";
 import { join } from "node:path";
 import { deflateRawSync } from "node:zlib";
-import type { Browser, ConsoleMessage, Frame, Page } from "@playwright/test";
+import type { Frame, Page } from "@playwright/test";
 import { expect, test, waitRendered, waitTree } from "./fixtures";
-import { openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
+import { freshPage, openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
 
 /** The second origin: another port on this machine (PW_PORT + 1 unless PW_PORT2 says). */
 const OTHER_PORT = Number(process.env.PW_PORT2 ?? Number(process.env.PW_PORT ?? 4319) + 1);
@@ -60,18 +60,6 @@ const hook = <T>(page: Page | Frame, name: string) =>
   ) as Promise<T>;
 const snapshot = (page: Page | Frame) =>
   page.locator("#image").evaluate((c: HTMLCanvasElement) => c.toDataURL("image/png"));
-
-/** A page in a fresh browser context (no storage of the first), failing on its own console errors. */
-async function freshPage(browser: Browser): Promise<{ page: Page; errors: string[]; done(): Promise<void> }> {
-  const context = await browser.newContext({ viewport: { width: 1440, height: 1000 } });
-  const page = await context.newPage();
-  const errors: string[] = [];
-  page.on("console", (m: ConsoleMessage) => {
-    if (m.type() === "error") errors.push(m.text());
-  });
-  page.on("pageerror", (e) => errors.push(e.message));
-  return { page, errors, done: () => context.close() };
-}
 
 /** Opens the lesson at its pixel and a setting of the link, edits the scene, steps the stepper. */
 async function editAndStep(
