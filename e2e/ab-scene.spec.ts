@@ -9,7 +9,7 @@ import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import type { Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import { expect, test, waitRendered } from "./fixtures";
-import { differingPixels, ensureCli, freshPage, repo, setSceneText } from "./helpers";
+import { differingPixels, ensureCli, freshPage, linkData, repo, setSceneText } from "./helpers";
 
 const LESSON = "transmission";
 const original = readFileSync(`${repo}/lessons/${LESSON}/scene.json`, "utf8");
@@ -204,15 +204,7 @@ test.describe("a hostile pinned revision in a link", () => {
     // The lesson's scene with a wrong field on line 17.
     const bad = original.replace('"ior": 1.5', '"ior": "water"');
     const line = bad.split("\n").findIndex((l) => l.includes('"water"')) + 1;
-    const data = await page.evaluate(async (text) => {
-      const bytes = new TextEncoder().encode(text);
-      const s = new Blob([bytes]).stream().pipeThrough(new CompressionStream("deflate-raw"));
-      const out = new Uint8Array(await new Response(s).arrayBuffer());
-      return btoa(String.fromCharCode(...out))
-        .replace(/\+/g, "-")
-        .replace(/\//g, "_")
-        .replace(/=+$/, "");
-    }, bad);
+    const data = linkData(bad);
     await page.goto(`./?lesson=${LESSON}&ab=scene:pinned#sceneb=${data}`);
     await waitRendered(page);
     await expect(page.getByTestId("ab-panel")).toHaveAttribute("data-state", "error");
@@ -294,15 +286,7 @@ test("embed mode compares a link's edited scene with the lesson's original (ab=s
   const want = cliDifference("embed-original", edit1, original);
   expect(want).toBeGreaterThan(0);
   await page.goto(`./?lesson=${LESSON}`);
-  const data = await page.evaluate(async (text) => {
-    const bytes = new TextEncoder().encode(text);
-    const s = new Blob([bytes]).stream().pipeThrough(new CompressionStream("deflate-raw"));
-    const out = new Uint8Array(await new Response(s).arrayBuffer());
-    return btoa(String.fromCharCode(...out))
-      .replace(/\+/g, "-")
-      .replace(/\//g, "_")
-      .replace(/=+$/, "");
-  }, edit1);
+  const data = linkData(edit1);
   await page.goto(`./embed.html?lesson=${LESSON}&ab=scene:original#scene=${data}`);
   await expect(page.getByTestId("ab-diff-count")).toHaveText(String(want), { timeout: 90_000 });
   await expect(page.getByTestId("ab-image-diff")).toBeVisible();

@@ -3,6 +3,7 @@ import { execFileSync } from "node:child_process";
 import { existsSync, mkdirSync, readFileSync } from "node:fs";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
+import { deflateRawSync } from "node:zlib";
 import type { Browser, ConsoleMessage, Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import type { SceneInfo, Vec3 } from "../web/src/core/types";
@@ -154,3 +155,10 @@ export async function freshPage(
   page.on("pageerror", (e) => errors.push(e.message));
   return { page, errors, done: () => context.close() };
 }
+
+/** Bytes as base64url without padding, the encoding of a `#scene=` / `#sceneb=` link field. */
+export const b64url = (b: Buffer) =>
+  b.toString("base64").replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
+
+/** A scene text as a link field (raw deflate, base64url), as the page's copied links carry it. */
+export const linkData = (text: string) => b64url(deflateRawSync(Buffer.from(text)));

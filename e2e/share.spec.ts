@@ -9,7 +9,7 @@ import { join } from "node:path";
 import { deflateRawSync } from "node:zlib";
 import type { Frame, Page } from "@playwright/test";
 import { expect, test, waitRendered, waitTree } from "./fixtures";
-import { freshPage, openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
+import { b64url, freshPage, openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
 
 /** The second origin: another port on this machine (PW_PORT + 1 unless PW_PORT2 says). */
 const OTHER_PORT = Number(process.env.PW_PORT2 ?? Number(process.env.PW_PORT ?? 4319) + 1);
@@ -126,8 +126,11 @@ test("the embed code of an edited scene shows exactly it in an iframe on another
 }) => {
   const a = await editAndStep(page);
   await page.getByTestId("copy-embed").click();
+  // The code is written once the edited scene is deflated (asynchronously): wait for it.
+  const want = /^<iframe src="[^"]*embed\.html\?lesson=reflection[^"]*#scene=[A-Za-z0-9_-]+"/;
+  await expect(page.getByTestId("embed-code")).toHaveValue(want);
   const code = await page.getByTestId("embed-code").inputValue();
-  expect(code).toMatch(/^<iframe src="[^"]*embed\.html\?lesson=reflection[^"]*#scene=[A-Za-z0-9_-]+"/);
+  expect(code).toMatch(want);
   const server = await serveOther({
     "/slides.html": {
       headers: { "content-type": "text/html; charset=utf-8" },
@@ -229,8 +232,6 @@ test("?scene=URL opens a scene from another origin that allows it; refused, miss
     await close(server);
   }
 });
-
-const b64url = (b: Buffer) => b.toString("base64").replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
 
 test("an untrusted #scene= is a scene like a file: a deflate bomb and garbage are refused, markup stays text", async ({
   page,
