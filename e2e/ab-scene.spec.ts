@@ -9,7 +9,15 @@ import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import type { Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import { expect, test, waitRendered } from "./fixtures";
-import { differingPixels, ensureCli, freshPage, linkData, repo, setSceneText } from "./helpers";
+import {
+  copyEmbedCode,
+  differingPixels,
+  ensureCli,
+  freshPage,
+  linkData,
+  repo,
+  setSceneText,
+} from "./helpers";
 
 const LESSON = "transmission";
 const original = readFileSync(`${repo}/lessons/${LESSON}/scene.json`, "utf8");
@@ -145,8 +153,7 @@ test("an edit against the lesson's original, then against a pinned revision, cou
   }
 
   // Its embed code opens the difference in embed mode with the same count.
-  await page.locator("#copy-embed").click();
-  const code = await page.locator("#embed-code").inputValue();
+  const code = await copyEmbedCode(page);
   const src = /src="([^"]+)"/.exec(code)?.[1]?.replace(/&amp;/g, "&") ?? "";
   expect(src).toMatch(/embed\.html\?.*ab=scene:pinned.*#scene=[A-Za-z0-9_-]+&sceneb=[A-Za-z0-9_-]+$/);
   const e = await freshPage(browser);

@@ -4,7 +4,7 @@ import { existsSync, mkdirSync, readFileSync } from "node:fs";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { deflateRawSync } from "node:zlib";
-import type { Browser, ConsoleMessage, Page } from "@playwright/test";
+import { type Browser, type ConsoleMessage, expect, type Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import type { SceneInfo, Vec3 } from "../web/src/core/types";
 import { pixelOf } from "../web/src/inspect/camera";
@@ -162,3 +162,18 @@ export const b64url = (b: Buffer) =>
 
 /** A scene text as a link field (raw deflate, base64url), as the page's copied links carry it. */
 export const linkData = (text: string) => b64url(deflateRawSync(Buffer.from(text)));
+
+/**
+ * Clicks "Copy embed code" and returns the code once it is written. The page writes it after the
+ * edited scene and the pinned revision are deflated (asynchronously), so reading the box at once
+ * races; the box is emptied first so an earlier code is never read as this one.
+ */
+export async function copyEmbedCode(page: Page): Promise<string> {
+  const box = page.getByTestId("embed-code");
+  await box.evaluate((t) => {
+    (t as HTMLTextAreaElement).value = "";
+  });
+  await page.getByTestId("copy-embed").click();
+  await expect(box).toHaveValue(/^<iframe src="/);
+  return box.inputValue();
+}

@@ -9,7 +9,7 @@ import { createServer, type Server } from "node:http";
 import { extname, join, normalize } from "node:path";
 import type { Page } from "@playwright/test";
 import { expect, test, treeNodes, waitRendered, waitTree } from "./fixtures";
-import { repo } from "./helpers";
+import { copyEmbedCode, repo } from "./helpers";
 
 const packPort = Number(process.env.PW_PACK_PORT ?? Number(process.env.PW_PORT ?? 4319) + 1);
 const origin = `http://127.0.0.1:${packPort}`;
@@ -161,8 +161,7 @@ test("the pack URL may name its index.json; a link to one of its lessons opens t
   await expect(page.getByTestId("question-feedback")).toHaveAttribute("data-correct", "true");
   await waitRendered(page);
   // the embed code keeps the pack, and the embed page opens the pack's lesson
-  await page.getByTestId("copy-embed").click();
-  const code = await page.getByTestId("embed-code").inputValue();
+  const code = await copyEmbedCode(page);
   const src = /src="([^"]+)"/.exec(code)?.[1]?.replace(/&amp;/g, "&") ?? "";
   expect(new URL(src).searchParams.get("lessons")).toBe(`${origin}/example/index.json`);
   expect(new URL(src).searchParams.get("lesson")).toBe("pack:two-lights");

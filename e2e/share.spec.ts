@@ -9,7 +9,7 @@ import { join } from "node:path";
 import { deflateRawSync } from "node:zlib";
 import type { Frame, Page } from "@playwright/test";
 import { expect, test, waitRendered, waitTree } from "./fixtures";
-import { b64url, freshPage, openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
+import { b64url, copyEmbedCode, freshPage, openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
 
 /** The second origin: another port on this machine (PW_PORT + 1 unless PW_PORT2 says). */
 const OTHER_PORT = Number(process.env.PW_PORT2 ?? Number(process.env.PW_PORT ?? 4319) + 1);
@@ -125,12 +125,8 @@ test("the embed code of an edited scene shows exactly it in an iframe on another
   baseURL,
 }) => {
   const a = await editAndStep(page);
-  await page.getByTestId("copy-embed").click();
-  // The code is written once the edited scene is deflated (asynchronously): wait for it.
-  const want = /^<iframe src="[^"]*embed\.html\?lesson=reflection[^"]*#scene=[A-Za-z0-9_-]+"/;
-  await expect(page.getByTestId("embed-code")).toHaveValue(want);
-  const code = await page.getByTestId("embed-code").inputValue();
-  expect(code).toMatch(want);
+  const code = await copyEmbedCode(page);
+  expect(code).toMatch(/^<iframe src="[^"]*embed\.html\?lesson=reflection[^"]*#scene=[A-Za-z0-9_-]+"/);
   const server = await serveOther({
     "/slides.html": {
       headers: { "content-type": "text/html; charset=utf-8" },
@@ -303,8 +299,7 @@ test("a scene too large for a link is downloaded instead, with a message", async
   await page.getByTestId("share-download").click();
   expect((await again).suggestedFilename()).toBe(`${LESSON}.scene.json`);
   const third = page.waitForEvent("download");
-  await page.getByTestId("copy-embed").click();
+  expect(await copyEmbedCode(page)).not.toContain("#scene=");
   await third;
-  expect(await page.getByTestId("embed-code").inputValue()).not.toContain("#scene=");
   await expect(note).toContainText("the embed code would be");
 });

@@ -6,7 +6,7 @@ import { join } from "node:path";
 import type { Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import { expect, test, treeNodes, waitRendered, waitTree } from "./fixtures";
-import { openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
+import { copyEmbedCode, openSceneEditor, repo, sceneText, setSceneText } from "./helpers";
 
 interface LessonJson {
   title: string;
@@ -373,8 +373,7 @@ test("embed mode works in an iframe of another origin, from the copied embed cod
   await waitTree(page, l.pixel);
   await page.locator("body").click({ position: { x: 5, y: 5 } });
   for (let i = 0; i < 4; i++) await page.keyboard.press("n");
-  await page.getByTestId("copy-embed").click();
-  const code = await page.getByTestId("embed-code").inputValue();
+  const code = await copyEmbedCode(page);
   expect(code).toMatch(/^<iframe src="[^"]*embed\.html\?lesson=transmission&amp;pixel=240,175&amp;step=3"/);
   await waitRendered(page);
 
