@@ -67,7 +67,7 @@ impl Camera {
         let dir = self.forward_l + (sx as Real) * self.right_l + (sy as Real) * self.up_l;
         Ray {
             origin: self.eye_local,
-            dir: dir.normalize(),
+            dir: crate::real::unit(dir),
         }
     }
 }

@@ -5,7 +5,7 @@ use crate::real::{Real, V3};
 /// `d − 2(d·N)N`: the mirror direction of unit `d` about unit `n`.
 #[inline]
 pub fn reflect(d: V3, n: V3) -> V3 {
-    (d - 2.0 * d.dot(n) * n).normalize()
+    crate::real::unit(d - 2.0 * d.dot(n) * n)
 }
 
 /// What Snell's law says at one interface, for a unit direction `d` arriving at a surface whose
@@ -54,7 +54,7 @@ pub fn refract(d: V3, n: V3, n_in: Real, n_out: Real) -> Refraction {
         beta,
         cos_in,
         sin2_out,
-        dir: Some(t.normalize()),
+        dir: Some(crate::real::unit(t)),
     }
 }
 
@@ -127,8 +127,8 @@ mod tests {
 
     #[test]
     fn reflection_mirrors_about_the_normal() {
-        let d = V3::new(1.0, -1.0, 0.0).normalize();
+        let d = crate::real::unit(V3::new(1.0, -1.0, 0.0));
         let r = reflect(d, V3::Y);
-        assert!((r - V3::new(1.0, 1.0, 0.0).normalize()).length() < 1e-6);
+        assert!((r - crate::real::unit(V3::new(1.0, 1.0, 0.0))).length() < 1e-6);
     }
 }

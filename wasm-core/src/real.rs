@@ -4,7 +4,21 @@
 //! the identical code in `f64` as the accuracy reference. Everything numeric in the tracer goes
 //! through `Real` and `V3` so the two builds cannot drift apart.
 
-#[cfg(not(feature = "f64"))]
+/// Natively on x86-64, `V3` is glam's 16-byte `Vec3A`: each vector step one SSE operation where
+/// the 12-byte `Vec3` takes three scalar ones (native frames ×1.1–1.4 faster, −16 % instructions
+/// per ray on the classroom). Its operations are `Vec3`'s IEEE operations in the same order
+/// (`dot` as (x·x′ + y·y′) + z·z′, `cross`, `length`, `element_sum`; `min`/`max` as SSE's
+/// compare-and-select), so the images stay bit for bit those of `Vec3` and of the wasm builds,
+/// except `normalize`, which divides where `Vec3`'s multiplies by the reciprocal: `unit` is the
+/// tracer's (clippy.toml forbids the other). The wasm builds keep `Vec3`: there `Vec3A` measured
+/// slower (×0.86–0.89 on the torus, plain and simd128, `npm run bench:cpu -- --base`), and
+/// other native targets keep it too (NEON's min/max propagate NaN).
+#[cfg(all(target_arch = "x86_64", not(feature = "f64")))]
+mod imp {
+    pub type Real = f32;
+    pub type V3 = glam::Vec3A;
+}
+#[cfg(all(not(target_arch = "x86_64"), not(feature = "f64")))]
 mod imp {
     pub type Real = f32;
     pub type V3 = glam::Vec3;
@@ -16,9 +30,9 @@ mod imp {
 }
 pub use imp::{Real, V3};
 
-/// The vector type of the BVH's boxes and slab test: glam's 16-byte `Vec3A` in the wasm build
-/// with simd128 (each step of the test one v128 operation), `V3` elsewhere (natively the scalar
-/// code measured as fast, and its boxes are smaller).
+/// The vector type of the binary BVH's boxes and slab test (`accel/bvh.rs`, which the 4-wide
+/// BVH is built from): glam's `Vec3A` in the wasm build with simd128 (each step of the test one
+/// v128 operation, `entry_fast`'s first form), `V3` elsewhere (the scalar-select form).
 #[cfg(all(
     target_arch = "wasm32",
     target_feature = "simd128",
@@ -99,6 +113,13 @@ pub fn max_r(a: Real, b: Real) -> Real {
 #[inline(always)]
 pub fn max_elem(v: V3) -> Real {
     max_r(max_r(v.x, v.y), v.z)
+}
+
+/// `v` made unit length as `v · (1/|v|)`: glam's `Vec3::normalize`, bit for bit, whatever
+/// vector type `V3` is (`Vec3A::normalize` divides by `|v|` instead, which rounds differently).
+#[inline(always)]
+pub fn unit(v: V3) -> V3 {
+    v * (1.0 / v.length())
 }
 
 /// The smallest component.

@@ -207,7 +207,7 @@ fn hard_case_02_no_self_intersection() {
                             spawn_check(&shape, &h, n, r, Expect::NoHit, &mut tallies);
                             let s = v(rng.in_cone(d(n), std::f64::consts::FRAC_PI_2));
                             if d(s).dot(d(n)) > 0.0 {
-                                let s = s.normalize();
+                                let s = raytree::real::unit(s);
                                 spawn_check(&shape, &h, n, s, Expect::NoHit, &mut tallies);
                             }
                             if let Some(t) = refract(ray.dir, n, 1.0, 1.5).dir {
@@ -220,7 +220,7 @@ fn hard_case_02_no_self_intersection() {
                             let o = d(center) + rng.unit() * size * 0.5 * rng.f64();
                             let ray = Ray {
                                 origin: v(o),
-                                dir: v(rng.unit()).normalize(),
+                                dir: raytree::real::unit(v(rng.unit())),
                             };
                             let Some(h) = shape.intersect(&ray, INF) else {
                                 primary_misses += 1;
@@ -247,7 +247,7 @@ fn hard_case_02_no_self_intersection() {
                             } else {
                                 Shape::Plane {
                                     point: v(c),
-                                    normal: v(rng.unit()).normalize(),
+                                    normal: raytree::real::unit(v(rng.unit())),
                                 }
                             };
                             let target = match shape {
@@ -279,7 +279,7 @@ fn hard_case_02_no_self_intersection() {
                             spawn_check(&shape, &h, n, r, Expect::NoHit, &mut tallies);
                             let s = v(rng.in_cone(d(n), std::f64::consts::FRAC_PI_2));
                             if d(s).dot(d(n)) > 0.0 {
-                                let s = s.normalize();
+                                let s = raytree::real::unit(s);
                                 spawn_check(&shape, &h, n, s, Expect::NoHit, &mut tallies);
                             }
                             if let Some(t) = refract(ray.dir, n, 1.0, 1.5).dir {
@@ -955,7 +955,7 @@ fn hard_case_06_critical_angle_and_grazing() {
                 let n = if variant == 0 {
                     V3::Y
                 } else {
-                    v(rng.unit()).normalize()
+                    raytree::real::unit(v(rng.unit()))
                 };
                 let (tu, _) = frame(d(n));
                 let tu = v(tu);
@@ -1085,7 +1085,7 @@ fn hard_case_07_inside_and_tangent() {
                 let origin = c + rng.unit() * rr * k;
                 let ray = Ray {
                     origin: v(origin),
-                    dir: v(rng.unit()).normalize(),
+                    dir: raytree::real::unit(v(rng.unit())),
                 };
                 let depth = 1.0 - (d(ray.origin) - c).length() / rr;
                 if depth >= 1e-4 {
@@ -1399,7 +1399,7 @@ fn hard_case_09_nan_and_infinite_rays() {
         },
         Shape::Plane {
             point: V3::new(0.0, -1.0, 0.0),
-            normal: V3::new(1.0, 1.0, 1.0).normalize(),
+            normal: raytree::real::unit(V3::new(1.0, 1.0, 1.0)),
         },
         Shape::Triangle {
             p: [
@@ -1424,7 +1424,7 @@ fn hard_case_09_nan_and_infinite_rays() {
     assert!(scene.accel_info().0 == "bvh", "the scene uses its BVH");
 
     let good_o = V3::new(0.1, 0.05, 0.0);
-    let good_d = V3::new(0.01, -0.02, -1.0).normalize();
+    let good_d = raytree::real::unit(V3::new(0.01, -0.02, -1.0));
     let mut rays = Vec::new();
     for &a in &specials {
         for i in 0..3 {

@@ -360,7 +360,7 @@ fn every_primitive_stays_reachable_with_an_overflowing_box_among_70000() {
         let t = V3::new(rnd() as Real * 16.0, rnd() as Real * 16.0, 30.0);
         let ray = Ray {
             origin: o,
-            dir: (t - o).normalize(),
+            dir: raytree::real::unit(t - o),
         };
         let a = brute
             .closest_hit(&ray, Real::INFINITY)

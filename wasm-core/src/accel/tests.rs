@@ -48,7 +48,7 @@ fn bvh_agrees_with_brute_force_on_random_rays() {
     let mut hits = 0;
     for _ in 0..20_000 {
         let o = V3::new(rnd() as Real, rnd() as Real, rnd() as Real) * 6.0 - V3::new(0.0, 0.0, 8.0);
-        let d = V3::new(rnd() as Real, rnd() as Real, rnd() as Real).normalize();
+        let d = crate::real::unit(V3::new(rnd() as Real, rnd() as Real, rnd() as Real));
         let ray = Ray { origin: o, dir: d };
         let a = scene.closest_hit(&ray, Real::INFINITY);
         let b = with_bvh.closest_hit(&ray, Real::INFINITY);
@@ -95,9 +95,9 @@ fn bvh_agrees_with_brute_force_on_axis_parallel_rays_on_box_planes() {
         -V3::Y,
         V3::Z,
         -V3::Z,
-        V3::new(1.0, 1.0, 0.0).normalize(),
-        V3::new(0.0, -1.0, 1.0).normalize(),
-        V3::new(1.0, 0.0, -1.0).normalize(),
+        crate::real::unit(V3::new(1.0, 1.0, 0.0)),
+        crate::real::unit(V3::new(0.0, -1.0, 1.0)),
+        crate::real::unit(V3::new(1.0, 0.0, -1.0)),
     ];
     let mut hits = 0;
     for (i, v) in planes.iter().enumerate().step_by(7) {
@@ -160,7 +160,7 @@ fn random_prims(rng: &mut crate::test_rng::Rng, n: usize) -> (Vec<Prim>, Vec<V3>
             points.extend(p);
             let n = (p[1] - p[0]).cross(p[2] - p[0]);
             let normal = if n.length() > 0.0 {
-                n.normalize()
+                crate::real::unit(n)
             } else {
                 V3::Z
             };
@@ -205,10 +205,10 @@ fn the_4_wide_tree_agrees_with_the_binary_tree() {
                     a + (b - a) * 0.5
                 }
             };
-            let dir = (target - origin).normalize();
+            let dir = crate::real::unit(target - origin);
             // Some rays along an axis (a zero direction component: the careful slab test).
             let dir = if i % 16 == 15 {
-                V3::new(0.0, dir.y, dir.z).normalize()
+                crate::real::unit(V3::new(0.0, dir.y, dir.z))
             } else {
                 dir
             };

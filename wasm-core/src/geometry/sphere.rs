@@ -132,10 +132,12 @@ mod tests {
         for i in 0..200_000 {
             let center = V3::new(rnd() as Real, rnd() as Real, rnd() as Real) * 3.0;
             let radius = (0.05 + rnd().abs() * 2.0) as Real;
-            let dir = V3::new(rnd() as Real, rnd() as Real, rnd() as Real).normalize();
+            let dir = crate::real::unit(V3::new(rnd() as Real, rnd() as Real, rnd() as Real));
             // Half the rays start on the sphere (as spawned rays do), half anywhere.
             let origin = if i % 2 == 0 {
-                center + V3::new(rnd() as Real, rnd() as Real, rnd() as Real).normalize() * radius
+                center
+                    + crate::real::unit(V3::new(rnd() as Real, rnd() as Real, rnd() as Real))
+                        * radius
             } else {
                 V3::new(rnd() as Real, rnd() as Real, rnd() as Real) * 4.0
             };

@@ -234,7 +234,7 @@ pub(crate) fn accept(ray: &Ray, p: &[V3; 3], s: &Sheared, conservative: bool) ->
 #[inline]
 fn certainly_ahead(ray: &Ray, p: &[V3; 3]) -> bool {
     let (o, d) = (ray.origin, ray.dir);
-    let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+    let normal = crate::real::unit((p[1] - p[0]).cross(p[2] - p[0]));
     let mut near = p[0];
     for &v in &p[1..] {
         if (v - o).length_squared() < (near - o).length_squared() {

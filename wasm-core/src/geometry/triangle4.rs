@@ -344,7 +344,7 @@ mod tests {
             };
             let ray = Ray {
                 origin,
-                dir: (target - origin).normalize(),
+                dir: crate::real::unit(target - origin),
             };
             let shear = Shear::new(ray.dir);
             let t0 = if i % 2 == 0 {

@@ -103,7 +103,7 @@ pub fn ray_to(origin: DVec3, target: DVec3) -> Ray {
     let t = v(target);
     Ray {
         origin: o,
-        dir: (t - o).normalize(),
+        dir: raytree::real::unit(t - o),
     }
 }
 
