@@ -16,7 +16,7 @@ use crate::real::{Real, V3};
 /// Stack entries at most: a node stacks at most 3 siblings of the child it descends into, and
 /// the tree is under 64 levels deep (the binary tree's bound, `bvh.rs`; collapsing only removes
 /// levels), so 3·64 + 4 entries always suffice.
-const STACK: usize = 196;
+pub(super) const STACK: usize = 196;
 
 /// The ray as the traversal reads it.
 struct Traced<'r> {
@@ -47,7 +47,7 @@ impl Bvh4 {
     /// The packs of a leaf of triangles: (pack index, index of its first triangle in `shapes`,
     /// mask of its lanes in use).
     #[inline(always)]
-    fn packs_of(child: Child) -> impl Iterator<Item = (usize, usize, u32)> {
+    pub(super) fn packs_of(child: Child) -> impl Iterator<Item = (usize, usize, u32)> {
         let (first, count, packs) = (
             child.index as usize,
             child.count as usize,
@@ -61,7 +61,7 @@ impl Bvh4 {
 
     /// The vertices of shape `i`, a triangle (in a leaf with packs).
     #[inline(always)]
-    fn triangle(&self, i: usize) -> [V3; 3] {
+    pub(super) fn triangle(&self, i: usize) -> [V3; 3] {
         match self.shapes[i] {
             Shape::Triangle { p, .. } => p,
             _ => unreachable!("a leaf with packs holds triangles only"),

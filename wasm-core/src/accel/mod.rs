@@ -5,10 +5,14 @@
 
 pub mod bvh;
 pub mod bvh4;
+mod bvh4_packet;
 mod bvh4_trace;
+#[cfg(test)]
+mod packet_tests;
 pub mod slab4;
 #[cfg(test)]
 mod tests;
 
 pub use bvh::{is_bounded, Bvh};
 pub use bvh4::Bvh4;
+pub use bvh4_packet::LaneHit;

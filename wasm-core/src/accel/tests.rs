@@ -7,7 +7,7 @@ use crate::meshgen::{icosphere, torus};
 use crate::real::{Real, V3};
 use crate::scene::load;
 
-fn scene_json() -> String {
+pub(super) fn scene_json() -> String {
     let (p, t) = icosphere(3, [0.0, 0.0, 0.0], 1.0);
     let (p2, t2) = torus([2.5, 0.0, 0.0], 1.0, 0.3, 32, 12);
     let spheres: Vec<String> = (0..40)

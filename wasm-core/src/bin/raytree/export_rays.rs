@@ -3,6 +3,11 @@
 //! (`bench/embree-bench.c` reads the file, traces the same rays with Embree and checks that the
 //! hits agree ray by ray).
 //!
+//! The speed is timed twice: one ray at a time (`Scene::closest_hit`), and in packets of four
+//! (`Scene::closest_hit4`: 2×2 pixel blocks of the primary rays, 4 consecutive bounce rays), after
+//! checking that the packet path gives every ray the single path's hit bit for bit (else the
+//! command fails). The JSON printed has both: `<set>.mrays_per_s` and `<set>.packet.mrays_per_s`.
+//!
 //! The rays are the tracer's own: the primary ray of every pixel (row-major, in the scene's local
 //! frame, re-centred on the eye, exactly as `get_color` receives them), then, with `--bounce`,
 //! one mirror bounce of every primary ray that hits: the reflected direction about the normal
@@ -57,6 +62,111 @@ fn time_closest(scene: &Scene, rays: &[Ray], rounds: u32) -> (f64, u64) {
             for _ in 0..reps {
                 for r in rays {
                     sink = sink.wrapping_add(closest(scene, r).0 as u64);
+                }
+            }
+            let s = t0.elapsed().as_secs_f64();
+            if s < 0.2 && reps < 1 << 20 {
+                reps *= 2;
+                continue;
+            }
+            best = best.min(s / reps as f64);
+            break;
+        }
+    }
+    std::hint::black_box(sink);
+    (best, reps)
+}
+
+/// A set's rays in packets of four, as indices into the set (`usize::MAX` for an unused lane):
+/// 2×2 pixel blocks for primary rays (`w`×`h` row-major; lanes (x, y), (x+1, y), (x, y+1),
+/// (x+1, y+1), the last column or row of an odd size half empty), 4 consecutive rays otherwise
+/// (as the Embree program groups them for `rtcIntersect4`).
+fn packets(n: usize, block: Option<(u32, u32)>) -> Vec<[usize; 4]> {
+    match block {
+        Some((w, h)) => {
+            let mut out = Vec::with_capacity(n.div_ceil(4));
+            for y in (0..h).step_by(2) {
+                for x in (0..w).step_by(2) {
+                    out.push(std::array::from_fn(|l| {
+                        let (px, py) = (x + (l % 2) as u32, y + (l / 2) as u32);
+                        if px < w && py < h {
+                            (py * w + px) as usize
+                        } else {
+                            usize::MAX
+                        }
+                    }));
+                }
+            }
+            out
+        }
+        None => (0..n)
+            .step_by(4)
+            .map(|i| std::array::from_fn(|l| if i + l < n { i + l } else { usize::MAX }))
+            .collect(),
+    }
+}
+
+/// The packets' rays and active masks.
+fn packet_rays(rays: &[Ray], packets: &[[usize; 4]]) -> Vec<([Ray; 4], u32)> {
+    packets
+        .iter()
+        .map(|p| {
+            let mut mask = 0;
+            let r = std::array::from_fn(|l| match rays.get(p[l]) {
+                Some(r) => {
+                    mask |= 1 << l;
+                    *r
+                }
+                None => rays[p[0]],
+            });
+            (r, mask)
+        })
+        .collect()
+}
+
+/// Whether every lane of every packet got `Scene::closest_hit`'s hit, all its fields bit for bit.
+fn packets_agree(scene: &Scene, rays: &[Ray], packets: &[[usize; 4]]) -> Result<(), String> {
+    let bits = |h: Option<(raytree::geometry::GeomHit, u32)>| {
+        h.map(|(g, i)| {
+            let v = |v: raytree::real::V3| v.to_array().map(|x| x.to_bits());
+            (
+                i,
+                g.t.to_bits(),
+                v(g.point),
+                v(g.p_error),
+                v(g.front_normal),
+            )
+        })
+    };
+    for (p, (r, mask)) in packets.iter().zip(packet_rays(rays, packets)) {
+        let got = scene.closest_hit4(&r, [Real::INFINITY; 4], mask);
+        for l in 0..4 {
+            if mask & (1 << l) != 0
+                && bits(got[l]) != bits(scene.closest_hit(&r[l], Real::INFINITY))
+            {
+                return Err(format!(
+                    "export-rays: the packet path's hit for ray {} differs from the single path's",
+                    p[l]
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `time_closest` for the packet path: one `closest_hit4` per packet.
+fn time_packets(scene: &Scene, packets: &[([Ray; 4], u32)], rounds: u32) -> (f64, u64) {
+    let mut best = f64::INFINITY;
+    let mut reps = 1u64;
+    let mut sink = 0u64;
+    for _ in 0..rounds {
+        loop {
+            let t0 = Instant::now();
+            for _ in 0..reps {
+                for (r, mask) in packets {
+                    for h in scene.closest_hit4(r, [Real::INFINITY; 4], *mask) {
+                        sink = sink.wrapping_add(h.map_or(u32::MAX, |h| h.1) as u64);
+                    }
                 }
             }
             let s = t0.elapsed().as_secs_f64();
@@ -158,7 +268,8 @@ pub fn export(scene: &Scene, bounce: bool, out: &str, rounds: u32) -> Result<Str
         .and_then(|_| f.flush())
         .map_err(|e| format!("{out}: {e}"))?;
 
-    // This tracer's single-ray closest-hit speed over the same rays, one thread.
+    // This tracer's closest-hit speed over the same rays, one thread: one ray at a time, and in
+    // packets of four (`Scene::closest_hit4`), checked first to give every ray its own hit.
     let mut report = serde_json::json!({
         "triangles": tris.len(),
         "width": w,
@@ -171,6 +282,17 @@ pub fn export(scene: &Scene, bounce: bool, out: &str, rounds: u32) -> Result<Str
         report[s.name] = serde_json::json!({
             "rays": s.rays.len(),
             "hits": hits,
+            "seconds": secs,
+            "mrays_per_s": s.rays.len() as f64 / secs / 1e6,
+            "repeats": reps,
+        });
+        let block = (s.name == "primary").then_some((w, h));
+        let groups = packets(s.rays.len(), block);
+        packets_agree(scene, &s.rays, &groups)?;
+        let (secs, reps) = time_packets(scene, &packet_rays(&s.rays, &groups), rounds);
+        report[s.name]["packet"] = serde_json::json!({
+            "grouping": if block.is_some() { "2x2 pixel blocks" } else { "4 consecutive rays" },
+            "packets": groups.len(),
             "seconds": secs,
             "mrays_per_s": s.rays.len() as f64 / secs / 1e6,
             "repeats": reps,
