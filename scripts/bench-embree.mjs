@@ -8,7 +8,9 @@
 //     the mesh) at --size² pixels (default 1024);
 //  3. for each scene, --pairs times (default 5) in alternation, both pinned to one core with
 //     taskset: `raytree export-rays --bounce` (writes the rays and this tracer's hits, and times
-//     its single-ray closest-hit over them) then `embree-bench` on that file (rtcIntersect1,
+//     its single-ray closest-hit over them, and its packet path on 2×2 pixel blocks / 4
+//     consecutive bounce rays, after checking that it gives every ray the single path's hit)
+//     then `embree-bench` on that file (rtcIntersect1,
 //     rtcIntersect4 on 2×2 pixel blocks, rtcIntersect16 on 4×4 blocks; it checks that Embree's
 //     hit is this tracer's on every ray);
 //  4. prints the medians and their ratios and writes docs/performance-embree.md.
@@ -112,6 +114,7 @@ for (const s of scenes) {
   const file = meshOnly(s.make(), s.id);
   const rays = path.join(dir, `${s.id}.rays.bin`);
   const ours = { primary: [], bounce: [] };
+  const oursPacket = { primary: [], bounce: [] };
   const emb = { primary: { single: [], packet4: [], packet16: [] }, bounce: { single: [], packet4: [] } };
   let last = null;
   let info = null;
@@ -123,6 +126,7 @@ for (const s of scenes) {
     last = e;
     for (const set of ["primary", "bounce"]) {
       ours[set].push(o[set].mrays_per_s);
+      oursPacket[set].push(o[set].packet.mrays_per_s);
       for (const c of Object.keys(emb[set])) emb[set][c].push(e[set][c].mrays_per_s);
     }
     process.stdout.write(`[embree] ${s.id} pair ${k + 1}/${PAIRS}\r`);
@@ -138,7 +142,13 @@ for (const s of scenes) {
     sets: {},
   };
   for (const set of ["primary", "bounce"]) {
-    const r = { rays: info[set].rays, ours: median(ours[set]), embree: {}, agreement: {} };
+    const r = {
+      rays: info[set].rays,
+      ours: median(ours[set]),
+      oursPacket: median(oursPacket[set]),
+      embree: {},
+      agreement: {},
+    };
     for (const c of Object.keys(emb[set])) {
       r.embree[c] = median(emb[set][c]);
       const g = last[set][c];
@@ -148,7 +158,7 @@ for (const s of scenes) {
   }
   results.push(row);
   console.log(
-    `[embree] ${s.id} (${info.triangles} triangles, ${SIZE}²): ours ${row.sets.primary.ours.toFixed(2)} Mrays/s; Embree rtcIntersect1 ${row.sets.primary.embree.single.toFixed(2)}, rtcIntersect4 ${row.sets.primary.embree.packet4.toFixed(2)}, rtcIntersect16 ${row.sets.primary.embree.packet16.toFixed(2)} → ours/Embree1 ${(row.sets.primary.ours / row.sets.primary.embree.single).toFixed(2)}, ours/Embree4 ${(row.sets.primary.ours / row.sets.primary.embree.packet4).toFixed(2)}`,
+    `[embree] ${s.id} (${info.triangles} triangles, ${SIZE}²): ours ${row.sets.primary.ours.toFixed(2)} Mrays/s, ours packet ${row.sets.primary.oursPacket.toFixed(2)}; Embree rtcIntersect1 ${row.sets.primary.embree.single.toFixed(2)}, rtcIntersect4 ${row.sets.primary.embree.packet4.toFixed(2)}, rtcIntersect16 ${row.sets.primary.embree.packet16.toFixed(2)} → ours/Embree1 ${(row.sets.primary.ours / row.sets.primary.embree.single).toFixed(2)}, ours packet/Embree4 ${(row.sets.primary.oursPacket / row.sets.primary.embree.packet4).toFixed(2)}`,
   );
 }
 const differ = results.some((r) =>
@@ -169,7 +179,10 @@ L.push(
     `${PAIRS} pairs, median of each; every figure is the best of ${ROUNDS} timed passes over the rays. The rays are this tracer's own ` +
     "(`raytree export-rays`): the primary ray of every pixel, and one mirror bounce of every primary ray that hits (from the robust-offset origin), " +
     "in the tracer's single-precision, eye-centred coordinates. **Ours** is `Scene::closest_hit` (the BVH's closest-hit traversal and the " +
-    "watertight triangle test, the hit finished with its error bound: what `get_color` calls), one ray at a time: the tracer has no packet path yet. " +
+    "watertight triangle test, the hit finished with its error bound: what `get_color` calls), one ray at a time. **Ours packet** is `Scene::closest_hit4`: four rays (2×2 pixel blocks; 4 consecutive rays " +
+    "for bounces) walk the BVH together, each node's four boxes tested against every ray of the packet that reached it, each ray with its " +
+    "own nearest hit; a ray whose order of children differs from the packet's finishes alone, so every ray gets the single path's hit bit for " +
+    "bit (`raytree export-rays` checks it on every ray before timing). " +
     "**Embree** is Embree's `rtcIntersect1` (one ray), `rtcIntersect4` (2×2 pixel blocks; 4 consecutive rays for bounces) and `rtcIntersect16` " +
     "(4×4 blocks), on a scene built with `RTC_SCENE_FLAG_ROBUST` (watertight, like ours) at the default build quality. Scenes: the mesh alone, " +
     "the camera framed on it.",
@@ -177,18 +190,18 @@ L.push(
 L.push("");
 L.push(
   "**What a ratio means.** ours ÷ Embree in rays per second: 1 is Embree's speed, 0.5 half of it. Issue 15's goals: single-ray at least **0.8×** " +
-    "`rtcIntersect1`; a packet path (not built yet) at least **0.5×** `rtcIntersect4`.",
+    "`rtcIntersect1`; the packet path at least **0.5×** `rtcIntersect4` (primary rays).",
 );
 L.push("");
 L.push(
-  "| scene | triangles | rays | ours Mrays/s | Embree 1 | Embree 4 | Embree 16 | ours ÷ Embree 1 | ours ÷ Embree 4 | hits: same / other triangle at equal t / grazing an edge / different |",
+  "| scene | triangles | rays | ours Mrays/s | ours packet | Embree 1 | Embree 4 | Embree 16 | ours ÷ Embree 1 | ours ÷ Embree 4 | ours packet ÷ rtcIntersect4 | hits: same / other triangle at equal t / grazing an edge / different |",
 );
-L.push("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+L.push("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
 for (const r of results)
   for (const [set, v] of Object.entries(r.sets)) {
     const a = v.agreement.single;
     L.push(
-      `| ${r.id} ${set === "primary" ? `primary ${r.size}²` : "one mirror bounce"} | ${r.triangles.toLocaleString("en-US")} | ${v.rays.toLocaleString("en-US")} | ${f2(v.ours)} | ${f2(v.embree.single)} | ${f2(v.embree.packet4)} | ${v.embree.packet16 === undefined ? "—" : f2(v.embree.packet16)} | **${f2(v.ours / v.embree.single)}** | **${f2(v.ours / v.embree.packet4)}** | ${a.same.toLocaleString("en-US")} / ${a.edge} / ${a.grazing} / ${a.differ} |`,
+      `| ${r.id} ${set === "primary" ? `primary ${r.size}²` : "one mirror bounce"} | ${r.triangles.toLocaleString("en-US")} | ${v.rays.toLocaleString("en-US")} | ${f2(v.ours)} | ${f2(v.oursPacket)} | ${f2(v.embree.single)} | ${f2(v.embree.packet4)} | ${v.embree.packet16 === undefined ? "—" : f2(v.embree.packet16)} | **${f2(v.ours / v.embree.single)}** | ${f2(v.ours / v.embree.packet4)} | **${f2(v.oursPacket / v.embree.packet4)}** | ${a.same.toLocaleString("en-US")} / ${a.edge} / ${a.grazing} / ${a.differ} |`,
     );
   }
 L.push("");

@@ -11,9 +11,10 @@
 //! ulp, nearly) near shapes the visiting order decides. The packet therefore makes every lane
 //! run the single-ray traversal's own sequence of operations, only interleaved with the other
 //! lanes':
-//! - a node is tested for a lane with `slab4::entries` on that lane's ray and its own best
-//!   distance (the single path's call), so the lane enters the same children with the same entry
-//!   distances;
+//! - a node's four boxes are tested box by box against the four rays (`slab_rays4::entries`, a
+//!   ray per lane), each ray with its own best distance: lane for lane the operations of the
+//!   single path's `slab4::entries`, so the lane enters the same children with the same entry
+//!   distances (`slab_rays4.rs` tests it);
 //! - the packet visits a node's entered children in one common order `P` (the entry distances
 //!   of the first lane that entered any, ties by child lane). For each lane, `P` restricted to the
 //!   children it entered must be its own order (by its entry distance, ties by child lane: the
@@ -29,8 +30,8 @@
 //! - leaves are tested for each lane that reached them, in the single path's way
 //!   (`leaf_closest`, the same calls on the same values).
 //!
-//! A ray with a zero direction component (the careful slab test) is traced alone from the start;
-//! so is every lane when the tree is tiny. What is amortised: the walk itself (stack, branches,
+//! A ray with a zero direction component (the careful slab test) is traced alone from the start.
+//! What is amortised: the walk itself (stack, branches,
 //! child ordering), the node and pack loads shared by four rays. Primary rays of neighbouring
 //! pixels enter the same children in the same order almost everywhere, so lanes rarely leave.
 
@@ -39,6 +40,7 @@ use std::mem::MaybeUninit;
 use super::bvh4::{Bvh4, Child, NO_PACKS};
 use super::bvh4_trace::STACK;
 use super::slab4::{self, Entries, SlabRay};
+use super::slab_rays4::{self, Rays4};
 use crate::geometry::{triangle::Shear, triangle4, Candidate, Ray};
 use crate::real::{Real, V3};
 
@@ -118,24 +120,23 @@ impl Bvh4 {
         // 0 for a finite `x` and NaN otherwise, and a sum with a NaN is NaN.
         let zero = |v: V3| v.x * 0.0 + v.y * 0.0 + v.z * 0.0;
         let mut packet = 0u32;
-        let lanes: [Lane; 4] = std::array::from_fn(|l| {
-            let ray = &rays[l];
-            let inv_dir = V3::ONE / ray.dir;
-            let on = active >> l & 1 != 0;
+        let inv_dir: [V3; 4] = std::array::from_fn(|l| V3::ONE / rays[l].dir);
+        for (l, ray) in rays.iter().enumerate() {
             // What `closest` does first: a non-finite ray hits nothing.
-            if on && zero(ray.origin) + zero(ray.dir) == 0.0 {
-                if zero(inv_dir) == 0.0 {
+            if active >> l & 1 != 0 && zero(ray.origin) + zero(ray.dir) == 0.0 {
+                if zero(inv_dir[l]) == 0.0 {
                     packet |= 1 << l;
                 } else {
                     // The careful lane-by-lane slab test: alone.
                     out[l] = self.closest(ray, t_max[l], conservative);
                 }
             }
-            Lane {
-                ray,
-                slab: SlabRay::new(ray.origin, inv_dir),
-            }
+        }
+        let lanes: [Lane; 4] = std::array::from_fn(|l| Lane {
+            ray: &rays[l],
+            slab: SlabRay::new(rays[l].origin, inv_dir[l]),
         });
+        let rays4 = Rays4::new(rays.map(|r| r.origin), inv_dir);
         if packet == 0 {
             return out;
         }
@@ -152,24 +153,25 @@ impl Bvh4 {
         let mut mask = packet;
         loop {
             let node = &self.nodes[index];
-            let e: [Entries; 4] = std::array::from_fn(|l| {
-                let mut e = slab4::entries(&node.boxes, &lanes[l].slab, t_best[l]);
-                e.hit &= node.lanes & 0u32.wrapping_sub(mask >> l & 1);
-                e
-            });
-            let union = e[0].hit | e[1].hit | e[2].hit | e[3].hit;
+            // Per child: the rays of `mask` that enter it (bit l for lane l), and their entry
+            // distances (`t[c][l]`).
+            let mut rays_in = [0u32; 4];
+            let mut t = [[0.0 as Real; 4]; 4];
+            for c in 0..4 {
+                let (hit, tc) = slab_rays4::entries(&node.boxes, c, &rays4, &t_best);
+                rays_in[c] = hit & mask & 0u32.wrapping_sub(node.lanes >> c & 1);
+                t[c] = tc;
+            }
+            let union = (rays_in[0] != 0) as u32
+                | ((rays_in[1] != 0) as u32) << 1
+                | ((rays_in[2] != 0) as u32) << 2
+                | ((rays_in[3] != 0) as u32) << 3;
             let mut next = None;
             if union != 0 {
-                // The rays that entered each child (bit l for the ray of lane l).
-                let rays_in: [u32; 4] = std::array::from_fn(|c| {
-                    (e[0].hit >> c & 1)
-                        | (e[1].hit >> c & 1) << 1
-                        | (e[2].hit >> c & 1) << 2
-                        | (e[3].hit >> c & 1) << 3
-                });
                 // The common order: by the first entering lane's entry distances.
                 let entering = (rays_in[0] | rays_in[1]) | (rays_in[2] | rays_in[3]);
-                let (p, k) = order(union, &e[entering.trailing_zeros() as usize].t);
+                let r = entering.trailing_zeros() as usize;
+                let (p, k) = order(union, &[t[0][r], t[1][r], t[2][r], t[3][r]]);
                 // A lane leaves the packet if it entered two children that `p` orders otherwise
                 // than it does (by entry distance, ties by child lane; entered children's
                 // distances are never NaN). One lane, or one child, always agrees.
@@ -181,7 +183,7 @@ impl Bvh4 {
                             let both = rays_in[ca] & rays_in[cb];
                             // `ca` before `cb` for lane l: t[ca] < t[cb], or equal and ca < cb.
                             let before = |l: usize| {
-                                let (ta, tb) = (e[l].t[ca], e[l].t[cb]);
+                                let (ta, tb) = (t[ca][l], t[cb][l]);
                                 (if ca < cb { ta <= tb } else { ta < tb }) as u32
                             };
                             let own = before(0) | before(1) << 1 | before(2) << 2 | before(3) << 3;
@@ -203,7 +205,13 @@ impl Bvh4 {
                             below
                                 .filter(|s| s.mask & (1 << l) != 0)
                                 .map(|s| (s.child, s.t[l])),
-                            (node.child, e[l]),
+                            (
+                                node.child,
+                                Entries {
+                                    hit: (0..4).map(|c| (rays_in[c] >> l & 1) << c).sum(),
+                                    t: [t[0][l], t[1][l], t[2][l], t[3][l]],
+                                },
+                            ),
                         );
                     }
                     alive &= !leave;
@@ -219,7 +227,7 @@ impl Bvh4 {
                             stack[sp] = MaybeUninit::new(Entry {
                                 child: node.child[c],
                                 mask: masks[j],
-                                t: [e[0].t[c], e[1].t[c], e[2].t[c], e[3].t[c]],
+                                t: t[c],
                             });
                             sp += 1;
                         }

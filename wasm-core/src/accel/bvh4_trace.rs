@@ -4,7 +4,10 @@
 //! distances, the lower lane first), and a stacked child is skipped when popped if a hit nearer
 //! than its entry distance has been found since. A shape is accepted only if strictly nearer
 //! than the best so far, so among equally near shapes the first visited is reported — the same
-//! one on every platform, since every platform visits in the same order (invariant 9).
+//! one on every platform, since every platform visits in the same order (invariant 9). The packet
+//! traversal (`bvh4_packet.rs`) replays this order per ray and repeats this file's leaf tests and
+//! closest-hit loop (`leaf_closest`, `finish_alone`): a change here must be made there too
+//! (`packet_tests.rs` fails otherwise).
 
 use std::mem::MaybeUninit;
 
