@@ -116,8 +116,11 @@ fn across(d: V3) -> (V3, V3) {
     (u, d.cross(u))
 }
 
-fn key(h: LaneHit) -> Option<(u32, u32, [u32; 3])> {
-    h.map(|(c, p)| (p, c.t.to_bits(), c.b.map(|b| b.to_bits())))
+/// A lane's result as bits (an f32 widened to f64 keeps its bits distinct; the f64 build is f64).
+#[allow(clippy::unnecessary_cast)]
+fn key(h: LaneHit) -> Option<(u32, u64, [u64; 3])> {
+    let bits = |x: Real| (x as f64).to_bits();
+    h.map(|(c, p)| (p, bits(c.t), c.b.map(bits)))
 }
 
 /// Random coherent 2×2 blocks (from pixel-sized spreads to wide ones whose lanes diverge),
