@@ -5,16 +5,12 @@ use super::bvh4_packet::LEFT_PACKET;
 use super::{Bvh4, LaneHit};
 use crate::geometry::{Prim, Ray, Shape};
 use crate::meshgen::{icosphere, torus};
-use crate::real::{Real, V3};
+use crate::real::{unit, Real, V3};
 use crate::scene::load;
 
 fn triangle(p: [V3; 3], i: usize) -> Prim {
     let n = (p[1] - p[0]).cross(p[2] - p[0]);
-    let normal = if n.length() > 0.0 {
-        n.normalize()
-    } else {
-        V3::Z
-    };
+    let normal = if n.length() > 0.0 { unit(n) } else { V3::Z };
     Prim {
         shape: Shape::Triangle { p, normal },
         object: 0,
@@ -112,7 +108,7 @@ fn random_scene(rng: &mut crate::test_rng::Rng, kind: usize, n: usize) -> (Vec<P
 /// Orthonormal vectors across `d` (unit).
 fn across(d: V3) -> (V3, V3) {
     let a = if d.x.abs() < 0.9 { V3::X } else { V3::Y };
-    let u = d.cross(a).normalize();
+    let u = unit(d.cross(a));
     (u, d.cross(u))
 }
 
@@ -144,7 +140,7 @@ fn every_lane_of_a_packet_reports_what_the_single_path_reports() {
             } else {
                 points[(rnd().abs() * points.len() as Real) as usize % points.len()]
             };
-            let d = (target - eye).normalize();
+            let d = unit(target - eye);
             let (u, v) = across(d);
             // A pixel's angle from 10⁻⁵ (rays nearly equal) to 0.3 (lanes part at once).
             let spread = [1e-5, 1e-3, 3e-3, 0.03, 0.3][i % 5] as Real;
@@ -152,7 +148,7 @@ fn every_lane_of_a_packet_reports_what_the_single_path_reports() {
                 let (x, y) = ((l % 2) as Real - 0.5, (l / 2) as Real - 0.5);
                 Ray {
                     origin: eye,
-                    dir: (d + (u * x + v * y) * spread).normalize(),
+                    dir: unit(d + (u * x + v * y) * spread),
                 }
             });
             // Bounce-like blocks: origins apart too.
@@ -164,7 +160,7 @@ fn every_lane_of_a_packet_reports_what_the_single_path_reports() {
             let odd = (rnd().abs() * 4.0) as usize % 4;
             match i % 13 {
                 1 => rays[odd].dir = -rays[odd].dir, // away from the scene: mostly a miss
-                2 => rays[odd].dir = V3::new(0.0, rays[odd].dir.y, rays[odd].dir.z).normalize(),
+                2 => rays[odd].dir = unit(V3::new(0.0, rays[odd].dir.y, rays[odd].dir.z)),
                 3 => rays[odd].dir.z = 0.0,
                 4 => rays[odd].origin.x = Real::NAN,
                 5 => rays = [rays[0]; 4], // four equal rays
