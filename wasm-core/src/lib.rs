@@ -15,7 +15,6 @@ pub mod meshgen;
 pub mod offset;
 pub mod optics;
 pub mod options;
-pub mod packet;
 pub mod phong;
 pub mod pixel_stats;
 pub mod real;

@@ -10,6 +10,7 @@ mod growth;
 pub mod limits;
 pub mod mesh_check;
 mod objects;
+pub mod packet;
 mod parse;
 
 use crate::accel::{is_bounded, Bvh4};
