@@ -420,7 +420,11 @@ L.push("");
 const main = scenes.find((s) => s.id === "classroom");
 const mesh = scenes.find((s) => s.id === "torus");
 const w = (id, key) => wasm[id]?.[key];
-L.push("## The three ratios");
+L.push("## The ratios and their goals");
+L.push("");
+L.push(
+  "Goals of issue 15 (this step): the classroom at least **4×** POV-Ray in Chromium on 2 workers (8× the aim beyond it, issue 6's), the torus frame under **400 ms** there (and at least issue 6's 3× POV-Ray), the SIMD build at least **85 %** of native on every scene (the plain build, the fallback without wasm SIMD, has none; issue 6 asked 80 %), 2 workers at least **95 %** of the native CLI's own 2-thread scaling in the same rounds.",
+);
 L.push("");
 L.push(
   `| ratio | scene | median of the ${RUNS_} per-round ratios | from the medians | from the best runs | goal | |`,
@@ -428,7 +432,7 @@ L.push(
 L.push("|---|---|---:|---:|---:|---:|---|");
 for (const s of [main, mesh].filter(Boolean)) {
   const chrome2 = w(s.id, "simd-2")?.medianMs;
-  const goal = s.id === "classroom" ? 8 : 3;
+  const goal = s.id === "classroom" ? 4 : 3;
   if (pov[s.id] && chrome2) {
     const r = pov[s.id].ms / chrome2;
     const rb = pov[s.id].best_ms / w(s.id, "simd-2").best_ms;
@@ -436,6 +440,11 @@ for (const s of [main, mesh].filter(Boolean)) {
     L.push(
       `| POV-Ray (2 threads) ms / Chromium (2 workers, SIMD) ms | ${s.title} | **${f2(rp)}×** | ${f2(r)}× (${f0(pov[s.id].ms)} / ${f0(chrome2)} ms) | ${f2(rb)}× | ≥ ${goal}× | ${ok(rp, goal)} |`,
     );
+  }
+  if (s.id === "torus" && chrome2) {
+    const best = w(s.id, "simd-2").best_ms;
+    const met = chrome2 < 400 ? "**met**" : `${f0(chrome2 - 400)} ms over`;
+    L.push(`| Chromium (2 workers, SIMD) ms per frame | ${s.title} | — | ${f0(chrome2)} ms | ${f0(best)} ms | < 400 ms | ${met} |`);
   }
 }
 for (const s of scenes) {
@@ -447,7 +456,7 @@ for (const s of scenes) {
     const rb = native[s.id][1].best_ms / one.best_ms;
     const rp = paired(native[s.id][1].all_ms, one.all_ms);
     L.push(
-      `| wasm${simd === "simd" ? " SIMD" : ""} / native rays/s, 1 thread | ${s.title} | **${pct(rp)}** | ${pct(wr / nr)} (${f2(wr)} / ${f2(nr)} Mrays/s) | ${pct(rb)} | ≥ 80 % | ${ok(rp, 0.8)} |`,
+      `| wasm${simd === "simd" ? " SIMD" : ""} / native rays/s, 1 thread | ${s.title} | **${pct(rp)}** | ${pct(wr / nr)} (${f2(wr)} / ${f2(nr)} Mrays/s) | ${pct(rb)} | ${simd === "simd" ? `≥ 85 % | ${ok(rp, 0.85)}` : "— |"} |`,
     );
   }
 }
@@ -458,8 +467,14 @@ for (const s of scenes) {
   const r = one.medianMs / two.medianMs;
   const rb = one.best_ms / two.best_ms;
   const rp = paired(one.all_ms, two.all_ms);
+  // Against the native CLI's own 2-thread scaling in the same rounds (the machine's ceiling).
+  const n1 = native[s.id]?.[1];
+  const n2 = native[s.id]?.[2];
+  const ns = n1 && n2 ? paired(n1.all_ms, n2.all_ms) : null;
+  const goal = ns === null ? "—" : `≥ 95 % of native's ${f2(ns)}×`;
+  const verdict = ns === null ? "" : `${pct(rp / ns)} of it: ${ok(rp / ns, 0.95)}`;
   L.push(
-    `| 2 workers / 1 worker throughput (SIMD) | ${s.title} | **${f2(rp)}×** | ${f2(r)}× | ${f2(rb)}× | ≥ 1.8× | ${ok(rp, 1.8)} |`,
+    `| 2 workers / 1 worker throughput (SIMD) | ${s.title} | **${f2(rp)}×** | ${f2(r)}× | ${f2(rb)}× | ${goal} | ${verdict} |`,
   );
 }
 // The same machine's ceiling for two threads, measured without a browser: the native CLI.
