@@ -1,11 +1,13 @@
-// The SIMD wasm build (issue 6) gives the plain build's image within the golden tolerance (1 level):
-// the default lesson in the app (?simd=0 forces plain; by default Chromium picks SIMD), and the
-// bunny mesh scene (a BVH over 3,674 triangles) on the bench page with both builds.
-import { readFileSync } from "node:fs";
+// One image on every platform (ARCHITECTURE.md invariant 9): the plain and SIMD wasm builds render
+// what the native CLI renders, pixel for pixel — every lesson in the app (?simd=0 forces plain; by
+// default Chromium picks SIMD), and the bunny mesh scene (a BVH over 3,674 triangles, triangle
+// packs in the SIMD build) on the bench page with both builds.
+import { existsSync, readdirSync, readFileSync } from "node:fs";
+import { join } from "node:path";
 import type { Page } from "@playwright/test";
 import type { PNG } from "pngjs";
 import { expect, test, waitRendered } from "./fixtures";
-import { decodeDataUrl, repo } from "./helpers";
+import { decodeDataUrl, renderWithCli, repo } from "./helpers";
 
 function maxDiff(a: PNG, b: PNG): number {
   expect([a.width, a.height]).toEqual([b.width, b.height]);
@@ -25,16 +27,39 @@ async function appImage(page: Page, query: string, build: "simd" | "plain"): Pro
   return decodeDataUrl(await canvas.evaluate((c: HTMLCanvasElement) => c.toDataURL("image/png")));
 }
 
-test("the SIMD build renders the default lesson within 1 level of the plain build", async ({ page }) => {
+test("the SIMD build renders the default lesson as the plain build does, pixel for pixel", async ({
+  page,
+}) => {
   const plain = await appImage(page, "?simd=0", "plain");
   expect(page.url()).toContain("simd=0"); // the link keeps the choice
   const simd = await appImage(page, "", "simd");
   const d = maxDiff(plain, simd);
   console.log(`default lesson, plain vs SIMD: max channel difference ${d}`);
-  expect(d).toBeLessThanOrEqual(1);
+  expect(d).toBe(0);
 });
 
-test("the SIMD build renders the bunny (BVH) within 1 level of the plain build", async ({ page }) => {
+const lessons = readdirSync(join(repo, "lessons")).filter((id) =>
+  existsSync(join(repo, "lessons", id, "scene.json")),
+);
+
+test("every lesson's image in the page (SIMD build) is the native CLI's, pixel for pixel", async ({
+  page,
+}) => {
+  test.setTimeout(180_000);
+  expect(lessons.length).toBeGreaterThan(5);
+  for (const id of lessons) {
+    const cli = renderWithCli(
+      join(repo, "lessons", id, "scene.json"),
+      join(repo, "test-results", `cli-${id}.png`),
+    );
+    const web = await appImage(page, `?lesson=${id}`, "simd");
+    const d = maxDiff(cli, web);
+    console.log(`${id}: max channel difference from the CLI's image ${d}`);
+    expect(d, id).toBe(0);
+  }
+});
+
+test("both wasm builds render the bunny (BVH) as the native CLI does, pixel for pixel", async ({ page }) => {
   await page.goto("./bench.html");
   await page.waitForFunction(
     () => (window as unknown as { rayTreeBench?: { ready: boolean } }).rayTreeBench?.ready,
@@ -60,5 +85,7 @@ test("the SIMD build renders the bunny (BVH) within 1 level of the plain build",
   const [plain, simd] = images as [PNG, PNG];
   const d = maxDiff(plain, simd);
   console.log(`bunny, plain vs SIMD: max channel difference ${d}`);
-  expect(d).toBeLessThanOrEqual(1);
+  expect(d).toBe(0);
+  const cli = renderWithCli(`${repo}/bench/bunny.json`, `${repo}/test-results/cli-bunny.png`);
+  expect(maxDiff(cli, simd)).toBe(0);
 });
