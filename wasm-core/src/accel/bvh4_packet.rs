@@ -28,7 +28,7 @@
 //!   a child that lane did not enter), but then the lane's best distance has not changed since
 //!   its node test, which put the entry distance at or below it, so the test passes;
 //! - leaves are tested for each lane that reached them, in the single path's way
-//!   (`leaf_closest`, the same calls on the same values).
+//!   (`leaf_closest`, the single path's own leaf test, `bvh4_trace.rs`).
 //!
 //! A ray with a zero direction component (the careful slab test) is traced alone from the start.
 //! What is amortised: the walk itself (stack, branches,
@@ -37,11 +37,11 @@
 
 use std::mem::MaybeUninit;
 
-use super::bvh4::{Bvh4, Child, NO_PACKS};
+use super::bvh4::{Bvh4, Child};
 use super::bvh4_trace::STACK;
 use super::slab4::{self, Entries, SlabRay};
 use super::slab_rays4::{self, Rays4};
-use crate::geometry::{triangle::Shear, triangle4, Candidate, Ray};
+use crate::geometry::{triangle::Shear, Candidate, Ray};
 use crate::real::{Real, V3};
 
 #[cfg(test)]
@@ -266,57 +266,13 @@ impl Bvh4 {
                 for l in lanes_of(m) {
                     self.leaf_closest(
                         child,
-                        &lanes[l],
+                        lanes[l].ray,
                         &mut shear[l],
                         conservative,
                         &mut t_best[l],
                         &mut best[l],
                     );
                 }
-            }
-        }
-    }
-
-    /// A leaf's shapes against one ray, as the single path tests them: each with the best
-    /// distance so far, a shape kept only if strictly nearer.
-    #[inline(always)]
-    fn leaf_closest(
-        &self,
-        child: Child,
-        lane: &Lane,
-        shear: &mut Option<Shear>,
-        conservative: bool,
-        t_best: &mut Real,
-        best: &mut LaneHit,
-    ) {
-        let first = child.index as usize;
-        if triangle4::ENABLED && child.packs != NO_PACKS {
-            let shear = *shear.get_or_insert_with(|| Shear::new(lane.ray.dir));
-            for (j, base, lanes) in Self::packs_of(child) {
-                let t_now = *t_best;
-                let tri = |l: usize| self.triangle(base + l);
-                triangle4::test(
-                    &self.packs[j],
-                    lanes,
-                    lane.ray,
-                    &shear,
-                    t_now,
-                    conservative,
-                    tri,
-                    |l, h| {
-                        *t_best = h.t;
-                        *best = Some((h, self.order[base + l]));
-                        Some(h.t)
-                    },
-                );
-            }
-            return;
-        }
-        let last = first + child.count as usize;
-        for (j, shape) in self.shapes[first..last].iter().enumerate() {
-            if let Some(h) = shape.candidate_sheared(lane.ray, shear, *t_best, conservative) {
-                *t_best = h.t;
-                *best = Some((h, self.order[first + j]));
             }
         }
     }
@@ -375,7 +331,7 @@ impl Bvh4 {
                     children = node.child;
                     break;
                 }
-                self.leaf_closest(child, lane, shear, conservative, &mut t_best, &mut best);
+                self.leaf_closest(child, lane.ray, shear, conservative, &mut t_best, &mut best);
             }
         }
     }

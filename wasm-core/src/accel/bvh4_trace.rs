@@ -5,9 +5,9 @@
 //! than its entry distance has been found since. A shape is accepted only if strictly nearer
 //! than the best so far, so among equally near shapes the first visited is reported — the same
 //! one on every platform, since every platform visits in the same order (invariant 9). The packet
-//! traversal (`bvh4_packet.rs`) replays this order per ray and repeats this file's leaf tests and
-//! closest-hit loop (`leaf_closest`, `finish_alone`): a change here must be made there too
-//! (`packet_tests.rs` fails otherwise).
+//! traversal (`bvh4_packet.rs`) replays this order per ray: it tests leaves with this file's
+//! `leaf_closest`, and repeats its closest-hit loop (`finish_alone`, over a lane's rebuilt stack):
+//! a change to the loop here must be made there too (`packet_tests.rs` fails otherwise).
 
 use std::mem::MaybeUninit;
 
@@ -50,7 +50,7 @@ impl Bvh4 {
     /// The packs of a leaf of triangles: (pack index, index of its first triangle in `shapes`,
     /// mask of its lanes in use).
     #[inline(always)]
-    pub(super) fn packs_of(child: Child) -> impl Iterator<Item = (usize, usize, u32)> {
+    fn packs_of(child: Child) -> impl Iterator<Item = (usize, usize, u32)> {
         let (first, count, packs) = (
             child.index as usize,
             child.count as usize,
@@ -64,7 +64,7 @@ impl Bvh4 {
 
     /// The vertices of shape `i`, a triangle (in a leaf with packs).
     #[inline(always)]
-    pub(super) fn triangle(&self, i: usize) -> [V3; 3] {
+    fn triangle(&self, i: usize) -> [V3; 3] {
         match self.shapes[i] {
             Shape::Triangle { p, .. } => p,
             _ => unreachable!("a leaf with packs holds triangles only"),
@@ -161,40 +161,60 @@ impl Bvh4 {
                     index = child.index as usize;
                     break;
                 }
-                let first = child.index as usize;
-                if triangle4::ENABLED && child.packs != NO_PACKS {
-                    let shear = *tr.shear.get_or_insert_with(|| Shear::new(tr.ray.dir));
-                    for (j, base, lanes) in Self::packs_of(child) {
-                        let t_now = t_best;
-                        let pack = &self.packs[j];
-                        let tri = |lane: usize| self.triangle(base + lane);
-                        let (ray, conservative) = (tr.ray, tr.conservative);
-                        triangle4::test(
-                            pack,
-                            lanes,
-                            ray,
-                            &shear,
-                            t_now,
-                            conservative,
-                            tri,
-                            |l, h| {
-                                t_best = h.t;
-                                best = Some((h, self.order[base + l]));
-                                Some(h.t)
-                            },
-                        );
-                    }
-                    continue;
-                }
-                let last = first + child.count as usize;
-                for (j, shape) in self.shapes[first..last].iter().enumerate() {
-                    if let Some(h) =
-                        shape.candidate_sheared(tr.ray, &mut tr.shear, t_best, tr.conservative)
-                    {
-                        t_best = h.t;
-                        best = Some((h, self.order[first + j]));
-                    }
-                }
+                self.leaf_closest(
+                    child,
+                    tr.ray,
+                    &mut tr.shear,
+                    tr.conservative,
+                    &mut t_best,
+                    &mut best,
+                );
+            }
+        }
+    }
+
+    /// A leaf's shapes against one ray, as closest-hit tests them: each with the best distance
+    /// so far (`t_best`, `best` updated), a shape kept only if strictly nearer; triangle leaves
+    /// four at a time. The packet path (`bvh4_packet.rs`) calls it for each of its lanes, so both
+    /// paths test a leaf with the same operations.
+    #[inline(always)]
+    pub(super) fn leaf_closest(
+        &self,
+        child: Child,
+        ray: &Ray,
+        shear: &mut Option<Shear>,
+        conservative: bool,
+        t_best: &mut Real,
+        best: &mut Option<(Candidate, u32)>,
+    ) {
+        let first = child.index as usize;
+        if triangle4::ENABLED && child.packs != NO_PACKS {
+            let shear = *shear.get_or_insert_with(|| Shear::new(ray.dir));
+            for (j, base, lanes) in Self::packs_of(child) {
+                let t_now = *t_best;
+                let tri = |l: usize| self.triangle(base + l);
+                triangle4::test(
+                    &self.packs[j],
+                    lanes,
+                    ray,
+                    &shear,
+                    t_now,
+                    conservative,
+                    tri,
+                    |l, h| {
+                        *t_best = h.t;
+                        *best = Some((h, self.order[base + l]));
+                        Some(h.t)
+                    },
+                );
+            }
+            return;
+        }
+        let last = first + child.count as usize;
+        for (j, shape) in self.shapes[first..last].iter().enumerate() {
+            if let Some(h) = shape.candidate_sheared(ray, shear, *t_best, conservative) {
+                *t_best = h.t;
+                *best = Some((h, self.order[first + j]));
             }
         }
     }
