@@ -8,6 +8,7 @@
 
 use super::bvh::{Bvh, Node};
 use super::slab4::Boxes4;
+use crate::geometry::sphere4::Sphere4;
 use crate::geometry::triangle4::{self, Tri4};
 use crate::geometry::Shape;
 use crate::real::{to_world, Real, V3};
@@ -18,12 +19,45 @@ use crate::real::{to_world, Real, V3};
 pub struct Child {
     pub index: u32,
     pub count: u32,
-    /// For a leaf of triangles only, where packs are built (`triangle4::ENABLED`): its first
-    /// pack in `Bvh4::packs` (`count.div_ceil(4)` of them, in the leaf's order); else `NO_PACKS`.
+    /// For a leaf of triangles only or of spheres only, where packs are built
+    /// (`triangle4::ENABLED`): its first pack (`count.div_ceil(4)` of them, in the leaf's order)
+    /// in `Bvh4::packs`, or with `SPHERE_PACKS` set in `Bvh4::spheres`; else `NO_PACKS`.
+    /// Read it with `Child::leaf_packs`.
     pub packs: u32,
 }
 
 pub const NO_PACKS: u32 = u32::MAX;
+
+/// The flag in `Child::packs` for sphere packs (the node stays 12 bytes a child: a leaf is of
+/// one kind, and fewer than 2³¹ packs fit in memory anyway).
+pub const SPHERE_PACKS: u32 = 1 << 31;
+
+/// The fewest spheres a leaf is packed with.
+const MIN_SPHERE_PACK: usize = 3;
+
+/// How a leaf's shapes are stored for its test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LeafPacks {
+    /// Shape by shape from `Bvh4::shapes` (mixed leaves, and targets without packs).
+    None,
+    /// Triangle packs from this index in `Bvh4::packs`.
+    Triangles(usize),
+    /// Sphere packs from this index in `Bvh4::spheres`.
+    Spheres(usize),
+}
+
+impl Child {
+    #[inline(always)]
+    pub fn leaf_packs(self) -> LeafPacks {
+        if !triangle4::ENABLED || self.packs == NO_PACKS {
+            LeafPacks::None
+        } else if self.packs & SPHERE_PACKS != 0 {
+            LeafPacks::Spheres((self.packs & !SPHERE_PACKS) as usize)
+        } else {
+            LeafPacks::Triangles(self.packs as usize)
+        }
+    }
+}
 
 /// Up to four children: lanes `0..n` of `boxes` and `child` are used.
 #[derive(Debug, Clone, Copy)]
@@ -47,6 +81,8 @@ pub struct Bvh4 {
     pub(super) shapes: Vec<Shape>,
     /// The triangles of the leaves of triangles, four to a pack (`Child::packs`).
     pub(super) packs: Vec<Tri4>,
+    /// The spheres of the leaves of spheres, four to a pack (`Child::packs`, `SPHERE_PACKS`).
+    pub(super) spheres: Vec<Sphere4>,
 }
 
 /// A binary node's surface area in f64 (finite for every finite box), for the collapse's choice.
@@ -69,6 +105,7 @@ impl Bvh4 {
             order: Vec::new(),
             shapes: Vec::new(),
             packs: Vec::new(),
+            spheres: Vec::new(),
         };
         if !bin.nodes.is_empty() {
             out.collapse_node(&bin.nodes, &bin.shapes, 0);
@@ -144,8 +181,11 @@ impl Bvh4 {
     }
 
     /// The packs of the leaf of `count` shapes from `first`, if packs are built here and the
-    /// leaf holds triangles only; their first index, else `NO_PACKS`.
+    /// leaf holds triangles only or spheres only: its `Child::packs`, else `NO_PACKS`.
     fn pack_leaf(&mut self, shapes: &[Shape], first: u32, count: u32) -> u32 {
+        if !triangle4::ENABLED {
+            return NO_PACKS;
+        }
         let leaf = &shapes[first as usize..(first + count) as usize];
         let tris: Vec<[V3; 3]> = leaf
             .iter()
@@ -154,11 +194,26 @@ impl Bvh4 {
                 _ => None,
             })
             .collect();
-        if !triangle4::ENABLED || tris.len() != leaf.len() {
-            return NO_PACKS;
+        if tris.len() == leaf.len() {
+            let index = self.packs.len() as u32;
+            self.packs.extend(tris.chunks(4).map(Tri4::new));
+            return index;
         }
-        let index = self.packs.len() as u32;
-        self.packs.extend(tris.chunks(4).map(Tri4::new));
-        index
+        let balls: Vec<(V3, Real)> = leaf
+            .iter()
+            .filter_map(|s| match *s {
+                Shape::Sphere { center, radius } => Some((center, radius)),
+                _ => None,
+            })
+            .collect();
+        // Two spheres are tested faster one by one than as a pack of four lanes (bunny +1.5 %
+        // instructions with its leaf of two as a pack).
+        if balls.len() == leaf.len() && balls.len() >= MIN_SPHERE_PACK {
+            let index = self.spheres.len() as u32;
+            assert!(index < SPHERE_PACKS, "sphere packs past 2^31");
+            self.spheres.extend(balls.chunks(4).map(Sphere4::new));
+            return index | SPHERE_PACKS;
+        }
+        NO_PACKS
     }
 }

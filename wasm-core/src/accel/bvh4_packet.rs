@@ -264,7 +264,7 @@ impl Bvh4 {
                     break;
                 }
                 for l in lanes_of(m) {
-                    self.leaf_closest(
+                    self.leaf_closest_either(
                         child,
                         lanes[l].ray,
                         &mut shear[l],
@@ -331,8 +331,34 @@ impl Bvh4 {
                     children = node.child;
                     break;
                 }
-                self.leaf_closest(child, lane.ray, shear, conservative, &mut t_best, &mut best);
+                self.leaf_closest_either(
+                    child,
+                    lane.ray,
+                    shear,
+                    conservative,
+                    &mut t_best,
+                    &mut best,
+                );
             }
+        }
+    }
+
+    /// `leaf_closest`, specialised as the single path is (`Bvh4::closest`) for a tree without
+    /// sphere packs; the branch goes the same way on every leaf of a tree.
+    #[inline(always)]
+    fn leaf_closest_either(
+        &self,
+        child: Child,
+        ray: &Ray,
+        shear: &mut Option<Shear>,
+        conservative: bool,
+        t_best: &mut Real,
+        best: &mut Option<(Candidate, u32)>,
+    ) {
+        if self.spheres.is_empty() {
+            self.leaf_closest::<false>(child, ray, shear, conservative, t_best, best)
+        } else {
+            self.leaf_closest::<true>(child, ray, shear, conservative, t_best, best)
         }
     }
 }

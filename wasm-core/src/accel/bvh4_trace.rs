@@ -11,9 +11,9 @@
 
 use std::mem::MaybeUninit;
 
-use super::bvh4::{Bvh4, Child, Node4, NO_PACKS};
+use super::bvh4::{Bvh4, Child, LeafPacks, Node4, NO_PACKS};
 use super::slab4::{self, Entries, SlabRay};
-use crate::geometry::{triangle::Shear, triangle4, Candidate, Ray, Shape};
+use crate::geometry::{sphere4, triangle::Shear, triangle4, Candidate, Ray, Shape};
 use crate::real::{Real, V3};
 
 /// Stack entries at most: a node stacks at most 3 siblings of the child it descends into, and
@@ -47,18 +47,28 @@ impl Traced<'_> {
 }
 
 impl Bvh4 {
-    /// The packs of a leaf of triangles: (pack index, index of its first triangle in `shapes`,
-    /// mask of its lanes in use).
+    /// How `child`'s shapes are stored. `SPHERES` false only for a tree without sphere packs:
+    /// then a leaf's packs can only be triangle packs, and the flag is not tested.
     #[inline(always)]
-    fn packs_of(child: Child) -> impl Iterator<Item = (usize, usize, u32)> {
-        let (first, count, packs) = (
-            child.index as usize,
-            child.count as usize,
-            child.packs as usize,
-        );
+    fn leaf_packs<const SPHERES: bool>(&self, child: Child) -> LeafPacks {
+        debug_assert!(SPHERES || self.spheres.is_empty());
+        if SPHERES {
+            child.leaf_packs()
+        } else if triangle4::ENABLED && child.packs != NO_PACKS {
+            LeafPacks::Triangles(child.packs as usize)
+        } else {
+            LeafPacks::None
+        }
+    }
+
+    /// The packs of a leaf whose first pack is `first_pack` (triangle or sphere packs alike):
+    /// (pack index, index of its first shape in `shapes`, mask of its lanes in use).
+    #[inline(always)]
+    fn packs_of(child: Child, first_pack: usize) -> impl Iterator<Item = (usize, usize, u32)> {
+        let (first, count) = (child.index as usize, child.count as usize);
         (0..count.div_ceil(4)).map(move |j| {
             let n = (count - 4 * j).min(4);
-            (packs + j, first + 4 * j, (1u32 << n) - 1)
+            (first_pack + j, first + 4 * j, (1u32 << n) - 1)
         })
     }
 
@@ -92,15 +102,18 @@ impl Bvh4 {
         if self.nodes.is_empty() {
             return None;
         }
-        if tr.inv_dir.is_finite() {
-            self.closest_with::<true>(&mut tr, t_max)
-        } else {
-            self.closest_with::<false>(&mut tr, t_max)
+        // Specialised for a tree without sphere packs (`SPHERES` false), so the loop over meshes
+        // carries no sphere test (inlined, it cost the bunny's closest-hit loop 3 % of its
+        // instructions natively, 5 % in wasm); the rare careful form handles both kinds.
+        match (tr.inv_dir.is_finite(), self.spheres.is_empty()) {
+            (true, true) => self.closest_with::<true, false>(&mut tr, t_max),
+            (true, false) => self.closest_with::<true, true>(&mut tr, t_max),
+            (false, _) => self.closest_with::<false, true>(&mut tr, t_max),
         }
     }
 
     #[inline(always)]
-    fn closest_with<const FINITE: bool>(
+    fn closest_with<const FINITE: bool, const SPHERES: bool>(
         &self,
         tr: &mut Traced,
         t_max: Real,
@@ -161,7 +174,7 @@ impl Bvh4 {
                     index = child.index as usize;
                     break;
                 }
-                self.leaf_closest(
+                self.leaf_closest::<SPHERES>(
                     child,
                     tr.ray,
                     &mut tr.shear,
@@ -178,7 +191,7 @@ impl Bvh4 {
     /// four at a time. The packet path (`bvh4_packet.rs`) calls it for each of its lanes, so both
     /// paths test a leaf with the same operations.
     #[inline(always)]
-    pub(super) fn leaf_closest(
+    pub(super) fn leaf_closest<const SPHERES: bool>(
         &self,
         child: Child,
         ray: &Ray,
@@ -187,34 +200,46 @@ impl Bvh4 {
         t_best: &mut Real,
         best: &mut Option<(Candidate, u32)>,
     ) {
-        let first = child.index as usize;
-        if triangle4::ENABLED && child.packs != NO_PACKS {
-            let shear = *shear.get_or_insert_with(|| Shear::new(ray.dir));
-            for (j, base, lanes) in Self::packs_of(child) {
-                let t_now = *t_best;
-                let tri = |l: usize| self.triangle(base + l);
-                triangle4::test(
-                    &self.packs[j],
-                    lanes,
-                    ray,
-                    &shear,
-                    t_now,
-                    conservative,
-                    tri,
-                    |l, h| {
+        match self.leaf_packs::<SPHERES>(child) {
+            LeafPacks::Triangles(first_pack) => {
+                let shear = *shear.get_or_insert_with(|| Shear::new(ray.dir));
+                for (j, base, lanes) in Self::packs_of(child, first_pack) {
+                    let t_now = *t_best;
+                    let tri = |l: usize| self.triangle(base + l);
+                    triangle4::test(
+                        &self.packs[j],
+                        lanes,
+                        ray,
+                        &shear,
+                        t_now,
+                        conservative,
+                        tri,
+                        |l, h| {
+                            *t_best = h.t;
+                            *best = Some((h, self.order[base + l]));
+                            Some(h.t)
+                        },
+                    );
+                }
+            }
+            LeafPacks::Spheres(first_pack) => {
+                for (j, base, lanes) in Self::packs_of(child, first_pack) {
+                    let t_now = *t_best;
+                    sphere4::test(&self.spheres[j], lanes, ray, t_now, conservative, |l, h| {
                         *t_best = h.t;
                         *best = Some((h, self.order[base + l]));
                         Some(h.t)
-                    },
-                );
+                    });
+                }
             }
-            return;
-        }
-        let last = first + child.count as usize;
-        for (j, shape) in self.shapes[first..last].iter().enumerate() {
-            if let Some(h) = shape.candidate_sheared(ray, shear, *t_best, conservative) {
-                *t_best = h.t;
-                *best = Some((h, self.order[first + j]));
+            LeafPacks::None => {
+                let (first, last) = (child.index as usize, (child.index + child.count) as usize);
+                for (j, shape) in self.shapes[first..last].iter().enumerate() {
+                    if let Some(h) = shape.candidate_sheared(ray, shear, *t_best, conservative) {
+                        *t_best = h.t;
+                        *best = Some((h, self.order[first + j]));
+                    }
+                }
             }
         }
     }
@@ -228,15 +253,20 @@ impl Bvh4 {
         if self.nodes.is_empty() {
             return false;
         }
-        if tr.inv_dir.is_finite() {
-            self.any_hit_with::<true>(&mut tr, t_max)
-        } else {
-            self.any_hit_with::<false>(&mut tr, t_max)
+        // Specialised as `closest`.
+        match (tr.inv_dir.is_finite(), self.spheres.is_empty()) {
+            (true, true) => self.any_hit_with::<true, false>(&mut tr, t_max),
+            (true, false) => self.any_hit_with::<true, true>(&mut tr, t_max),
+            (false, _) => self.any_hit_with::<false, true>(&mut tr, t_max),
         }
     }
 
     #[inline(always)]
-    fn any_hit_with<const FINITE: bool>(&self, tr: &mut Traced, t_max: Real) -> bool {
+    fn any_hit_with<const FINITE: bool, const SPHERES: bool>(
+        &self,
+        tr: &mut Traced,
+        t_max: Real,
+    ) -> bool {
         let mut stack = [MaybeUninit::<Child>::uninit(); STACK];
         let mut sp = 0usize;
         let mut index = 0usize;
@@ -260,31 +290,50 @@ impl Bvh4 {
                     index = child.index as usize;
                     break;
                 }
-                let first = child.index as usize;
-                if triangle4::ENABLED && child.packs != NO_PACKS {
-                    let shear = *tr.shear.get_or_insert_with(|| Shear::new(tr.ray.dir));
-                    for (j, base, lanes) in Self::packs_of(child) {
-                        let tri = |lane: usize| self.triangle(base + lane);
-                        let (ray, conservative) = (tr.ray, tr.conservative);
-                        let pack = &self.packs[j];
-                        if triangle4::test(
-                            pack,
-                            lanes,
-                            ray,
-                            &shear,
-                            t_max,
-                            conservative,
-                            tri,
-                            |_, _| None,
-                        ) {
-                            return true;
-                        }
-                    }
-                    continue;
+                if self.leaf_any::<SPHERES>(child, tr, t_max) {
+                    return true;
                 }
-                for shape in &self.shapes[first..first + child.count as usize] {
+            }
+        }
+    }
+
+    /// Whether any shape of a leaf lies on the ray with `t < t_max`; stops at the first found.
+    #[inline(always)]
+    fn leaf_any<const SPHERES: bool>(&self, child: Child, tr: &mut Traced, t_max: Real) -> bool {
+        let (ray, conservative) = (tr.ray, tr.conservative);
+        match self.leaf_packs::<SPHERES>(child) {
+            LeafPacks::Triangles(first_pack) => {
+                let shear = *tr.shear.get_or_insert_with(|| Shear::new(ray.dir));
+                for (j, base, lanes) in Self::packs_of(child, first_pack) {
+                    let tri = |lane: usize| self.triangle(base + lane);
+                    let pack = &self.packs[j];
+                    if triangle4::test(
+                        pack,
+                        lanes,
+                        ray,
+                        &shear,
+                        t_max,
+                        conservative,
+                        tri,
+                        |_, _| None,
+                    ) {
+                        return true;
+                    }
+                }
+            }
+            LeafPacks::Spheres(first_pack) => {
+                for (j, _, lanes) in Self::packs_of(child, first_pack) {
+                    let pack = &self.spheres[j];
+                    if sphere4::test(pack, lanes, ray, t_max, conservative, |_, _| None) {
+                        return true;
+                    }
+                }
+            }
+            LeafPacks::None => {
+                let (first, last) = (child.index as usize, (child.index + child.count) as usize);
+                for shape in &self.shapes[first..last] {
                     if shape
-                        .candidate_sheared(tr.ray, &mut tr.shear, t_max, tr.conservative)
+                        .candidate_sheared(ray, &mut tr.shear, t_max, conservative)
                         .is_some()
                     {
                         return true;
@@ -292,5 +341,6 @@ impl Bvh4 {
                 }
             }
         }
+        false
     }
 }

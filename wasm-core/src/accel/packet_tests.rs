@@ -20,7 +20,8 @@ fn triangle(p: [V3; 3], i: usize) -> Prim {
 
 /// A random scene of about `n` primitives and the points worth aiming at (vertices). `kind` 0:
 /// a soup of triangles (one in eight degenerate, one in six an exact copy of an earlier one, so
-/// two shapes are hit at exactly the same `t`) and spheres (leaves without packs); 1: closed
+/// two shapes are hit at exactly the same `t`) and spheres (mostly in mixed leaves, without
+/// packs); 3: spheres only (leaves of sphere packs), one in six an exact copy of another; 1: closed
 /// meshes (an icosphere and a torus: rays through shared edges and vertices), one of them present
 /// twice, exactly, so every ray that hits it meets two triangles at the same `t`; 2: overlapping
 /// triangles in planes of constant z (ties between leaves).
@@ -59,6 +60,24 @@ fn random_scene(rng: &mut crate::test_rng::Rng, kind: usize, n: usize) -> (Vec<P
             }
             points.extend(p);
             prims.push(triangle(p, i));
+        }
+    } else if kind == 3 {
+        for i in 0..n {
+            let shape = match prims.last() {
+                Some(&Prim { shape, .. }) if i % 6 == 5 => shape,
+                _ => Shape::Sphere {
+                    center: V3::new(rnd(), rnd(), rnd()) * 4.0,
+                    radius: 0.05 + rnd().abs() * 0.6,
+                },
+            };
+            if let Shape::Sphere { center, radius } = shape {
+                points.push(center + V3::new(radius, 0.0, 0.0));
+            }
+            prims.push(Prim {
+                shape,
+                object: 0,
+                triangle: u32::MAX,
+            });
         }
     } else if kind == 2 {
         // Overlapping triangles in three planes z = const (vertex z exact): where they overlap,
@@ -128,9 +147,9 @@ fn every_lane_of_a_packet_reports_what_the_single_path_reports() {
     let mut rng = crate::test_rng::Rng::new(0x009A_C4E7_u64);
     let (mut checked, mut hits, mut blocks) = (0usize, 0usize, 0usize);
     let left_before = LEFT_PACKET.with(|c| c.get());
-    for scene in 0..24 {
+    for scene in 0..32 {
         let n = [9, 40, 300, 2000][scene % 4];
-        let (prims, points) = random_scene(&mut rng, scene / 4 % 3, n);
+        let (prims, points) = random_scene(&mut rng, scene / 4 % 4, n);
         let bvh = Bvh4::build(&prims);
         for i in 0..3000 {
             let mut rnd = || rng.signed() as Real;

@@ -137,13 +137,43 @@ fn bvh_agrees_with_brute_force_on_axis_parallel_rays_on_box_planes() {
 }
 
 /// A random scene of `n` triangles (one in eight degenerate: two coincident vertices, or three
-/// collinear) and spheres, as primitives, with the vertices' positions for aiming rays at.
-fn random_prims(rng: &mut crate::test_rng::Rng, n: usize) -> (Vec<Prim>, Vec<V3>) {
+/// collinear) and spheres, as primitives, with the vertices' positions for aiming rays at. With
+/// `spheres_only`, `n` spheres (leaves of sphere packs): one in six an exact copy of an earlier
+/// one (ties), one in seven inside an earlier one with the same centre; the points are centres
+/// and points on the surfaces (rays aimed there graze or cross a copy's surface).
+fn random_prims(
+    rng: &mut crate::test_rng::Rng,
+    n: usize,
+    spheres_only: bool,
+) -> (Vec<Prim>, Vec<V3>) {
     let mut rnd = || rng.signed() as Real;
     let mut prims = Vec::new();
     let mut points = Vec::new();
     for i in 0..n {
         let c = V3::new(rnd(), rnd(), rnd()) * 4.0;
+        if spheres_only {
+            let radius = 0.05 + rnd().abs() * 0.6;
+            let earlier = prims.last().map(|p: &Prim| p.shape);
+            let shape = match (i % 6, i % 7, earlier) {
+                (5, _, Some(copy)) => copy,
+                (_, 6, Some(Shape::Sphere { center, radius })) => Shape::Sphere {
+                    center,
+                    radius: radius * 0.5,
+                },
+                _ => Shape::Sphere { center: c, radius },
+            };
+            if let Shape::Sphere { center, radius } = shape {
+                let on = center + crate::real::unit(V3::new(rnd(), rnd(), rnd())) * radius;
+                // In threes, as the aiming below pairs point k with another of its three.
+                points.extend([center, on, on]);
+            }
+            prims.push(Prim {
+                shape,
+                object: 0,
+                triangle: u32::MAX,
+            });
+            continue;
+        }
         let shape = if i % 5 == 4 {
             Shape::Sphere {
                 center: c,
@@ -185,12 +215,20 @@ fn random_prims(rng: &mut crate::test_rng::Rng, n: usize) -> (Vec<Prim>, Vec<V3>
 fn the_4_wide_tree_agrees_with_the_binary_tree() {
     let mut rng = crate::test_rng::Rng::new(0xB45EED_u64);
     let (mut hits, mut ties) = (0, 0);
-    for scene in 0..12 {
+    // Scenes 12 to 15: spheres only, so leaves of sphere packs (`sphere4.rs`).
+    for scene in 0..16 {
         let n = [9, 40, 300, 2000][scene % 4];
-        let (prims, points) = random_prims(&mut rng, n);
+        let spheres_only = scene >= 12;
+        let (prims, points) = random_prims(&mut rng, n, spheres_only);
         let bin = Bvh::build(&prims);
         let wide = Bvh4::collapse(bin.clone());
         assert!(wide.node_count() <= bin.node_count().div_ceil(2) + 1);
+        if spheres_only && n >= 40 && crate::geometry::sphere4::ENABLED {
+            assert!(
+                !wide.spheres.is_empty(),
+                "scene {scene} has no sphere packs"
+            );
+        }
         for i in 0..4000 {
             let mut rnd = || rng.signed() as Real;
             let origin = V3::new(rnd(), rnd(), rnd()) * 9.0;

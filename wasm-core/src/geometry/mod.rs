@@ -3,6 +3,7 @@
 
 pub mod plane;
 pub mod sphere;
+pub mod sphere4;
 pub mod triangle;
 pub mod triangle4;
 

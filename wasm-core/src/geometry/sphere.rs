@@ -6,6 +6,21 @@
 use super::{Candidate, GeomHit, Ray};
 use crate::real::{gamma, max_elem, Real, V3};
 
+/// The ray's quadratic against one sphere, up to the discriminant: what the 4-wide test
+/// (`sphere4.rs`) computes per lane, operation for operation, before it hands a lane whose
+/// discriminant is not negative to `accept`.
+#[derive(Debug, Clone, Copy)]
+pub struct Quadratic {
+    /// `origin − center`.
+    pub f: V3,
+    /// `d · d` (1 for a unit direction, up to rounding).
+    pub a: Real,
+    /// `−f · d`.
+    pub b_half: Real,
+    /// `r² − |perp|²`, the squared half-chord times `a`'s scale: negative for a miss.
+    pub disc: Real,
+}
+
 /// `conservative`: reject roots within their rounding error of 0 (see `Shape::intersect_with`).
 /// Only the root is computed here; `finish` makes the hit (closest-hit loops call it once).
 #[inline(always)]
@@ -30,6 +45,29 @@ pub fn candidate(
     if !(disc >= 0.0) {
         return None;
     }
+    accept(
+        d,
+        &Quadratic { f, a, b_half, disc },
+        radius,
+        r2,
+        t_max,
+        conservative,
+    )
+}
+
+/// The rest of `candidate` for a quadratic whose discriminant is not negative (`quad.disc >= 0`),
+/// `a` positive and finite: the nearer root past 0 (tested conservatively or not) and below
+/// `t_max`. `r2` is `radius * radius`.
+#[inline(always)]
+pub fn accept(
+    d: V3,
+    quad: &Quadratic,
+    radius: Real,
+    r2: Real,
+    t_max: Real,
+    conservative: bool,
+) -> Option<Candidate> {
+    let Quadratic { f, a, b_half, disc } = *quad;
     let c = f.dot(f) - r2;
     let q = b_half + (a * disc).sqrt().copysign(b_half);
     let (mut t0, mut t1) = (c / q, q / a);
