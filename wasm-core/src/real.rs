@@ -4,21 +4,34 @@
 //! the identical code in `f64` as the accuracy reference. Everything numeric in the tracer goes
 //! through `Real` and `V3` so the two builds cannot drift apart.
 
-/// Natively on x86-64, `V3` is glam's 16-byte `Vec3A`: each vector step one SSE operation where
-/// the 12-byte `Vec3` takes three scalar ones (native frames ×1.1–1.4 faster, −16 % instructions
-/// per ray on the classroom). Its operations are `Vec3`'s IEEE operations in the same order
-/// (`dot` as (x·x′ + y·y′) + z·z′, `cross`, `length`, `element_sum`; `min`/`max` as SSE's
-/// compare-and-select), so the images stay bit for bit those of `Vec3` and of the wasm builds,
-/// except `normalize`, which divides where `Vec3`'s multiplies by the reciprocal: `unit` is the
-/// tracer's (clippy.toml forbids the other). The wasm builds keep `Vec3`: there `Vec3A` measured
-/// slower (×0.86–0.89 on the torus, plain and simd128, `npm run bench:cpu -- --base`), and
-/// other native targets keep it too (NEON's min/max propagate NaN).
-#[cfg(all(target_arch = "x86_64", not(feature = "f64")))]
+/// Natively on x86-64 and in the `+simd128` wasm build, `V3` is glam's 16-byte `Vec3A`: each
+/// vector step one SSE / v128 operation where the 12-byte `Vec3` takes three scalar ones (native
+/// frames ×1.1–1.4 faster, −16 % instructions per ray on the classroom; wasm SIMD −15–19 %
+/// instructions, docs/performance-notes.md). Its operations are `Vec3`'s IEEE operations in the
+/// same order (`dot` as (x·x′ + y·y′) + z·z′, `cross`, `length`, `element_sum`), so the images
+/// stay bit for bit those of `Vec3` (the plain wasm build), except `normalize`, which divides
+/// where `Vec3`'s multiplies by the reciprocal: `unit` is the tracer's (clippy.toml forbids the
+/// other). SSE's `min`/`max` are `Vec3`'s compare-and-select, v128's (`pmin`/`pmax`) take the
+/// operands the other way round (another answer on ±0 and NaN), so the tracer takes per-component
+/// minima and maxima with `vmin`/`vmax`/`min_elem`/`max_elem` below. Other targets keep `Vec3`.
+#[cfg(all(
+    any(
+        target_arch = "x86_64",
+        all(target_arch = "wasm32", target_feature = "simd128")
+    ),
+    not(feature = "f64")
+))]
 mod imp {
     pub type Real = f32;
     pub type V3 = glam::Vec3A;
 }
-#[cfg(all(not(target_arch = "x86_64"), not(feature = "f64")))]
+#[cfg(all(
+    not(any(
+        target_arch = "x86_64",
+        all(target_arch = "wasm32", target_feature = "simd128")
+    )),
+    not(feature = "f64")
+))]
 mod imp {
     pub type Real = f32;
     pub type V3 = glam::Vec3;

@@ -157,7 +157,7 @@ fn spawn_and_check(
     // Within 64 error bounds of a second face plane: an edge, where "inside" is not well posed.
     let at_edge = match shape {
         Shape::Box { lo, hi } => {
-            let band = 64.0 * hit.p_error.max_element() as f64;
+            let band = 64.0 * raytree::real::max_elem(hit.p_error) as f64;
             let pd = d3(p);
             (0..3)
                 .filter(|&k| (pd[k] - lo[k]).abs() < band || (pd[k] - hi[k]).abs() < band)

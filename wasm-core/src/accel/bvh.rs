@@ -89,14 +89,16 @@ impl Aabb {
         max: V3::splat(Real::NEG_INFINITY),
     };
 
+    // `vmin`/`vmax`, not `V3::min`/`max`: v128's `pmin`/`pmax` order their operands the other
+    // way round from SSE and `Vec3`, which differs on ±0, and every build must build one tree.
     fn grow(&mut self, o: &Aabb) {
-        self.min = self.min.min(o.min);
-        self.max = self.max.max(o.max);
+        self.min = real::vmin(self.min, o.min);
+        self.max = real::vmax(self.max, o.max);
     }
 
     fn grow_point(&mut self, p: V3) {
-        self.min = self.min.min(p);
-        self.max = self.max.max(p);
+        self.min = real::vmin(self.min, p);
+        self.max = real::vmax(self.max, p);
     }
 
     fn area(&self) -> Real {
@@ -148,8 +150,8 @@ fn bounds(shape: &Shape) -> Option<Aabb> {
             max: center + V3::splat(radius),
         }),
         Shape::Triangle { p, .. } => Some(Aabb {
-            min: p[0].min(p[1]).min(p[2]),
-            max: p[0].max(p[1]).max(p[2]),
+            min: real::vmin(real::vmin(p[0], p[1]), p[2]),
+            max: real::vmax(real::vmax(p[0], p[1]), p[2]),
         }),
         Shape::Plane { .. } => None,
     }
@@ -376,6 +378,9 @@ impl Bvh {
         target_feature = "simd128",
         not(feature = "f64")
     ))]
+    // The reference traversal's own v128 form (this tree is not the one the tracer traverses):
+    // `pmin`/`pmax` here are what this form is, and it is tested against the scalar one.
+    #[allow(clippy::disallowed_methods)]
     fn entry_fast(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
         let t0 = (node.min - origin) * inv_dir;
         let t1 = (node.max - origin) * inv_dir;

@@ -76,7 +76,7 @@ impl Builder {
             let n_local = (p[1] - p[0]).cross(p[2] - p[0]);
             // A component test, not `length() > 0`: the length squares the components, which
             // underflows f32 for a triangle of area below ~10^-38 that is not degenerate.
-            if !(n.length() > 0.0) || !(n_local.abs().max_element() > 0.0) {
+            if !(n.length() > 0.0) || !(crate::real::max_elem(n_local.abs()) > 0.0) {
                 skipped.degenerate.push(ti);
                 continue;
             }

@@ -262,7 +262,7 @@ fn read_head<'v>(
     let material = materials.lookup(reader, map, &path);
     let see_through = material.is_some_and(|mi| {
         let m = &materials.list[mi];
-        m.transmission.max_element() > 0.0 || m.ior != 1.0
+        crate::real::max_elem(m.transmission) > 0.0 || m.ior != 1.0
     });
     Some(Head {
         kind,
