@@ -47,6 +47,7 @@ pub enum LeafPacks {
 }
 
 impl Child {
+    /// How this child's shapes are stored (`None` for an inner node too).
     #[inline(always)]
     pub fn leaf_packs(self) -> LeafPacks {
         if !triangle4::ENABLED || self.packs == NO_PACKS {

@@ -4,7 +4,9 @@
 //! distances, the lower lane first), and a stacked child is skipped when popped if a hit nearer
 //! than its entry distance has been found since. A shape is accepted only if strictly nearer
 //! than the best so far, so among equally near shapes the first visited is reported — the same
-//! one on every platform, since every platform visits in the same order (invariant 9). The packet
+//! one on every platform, since every platform visits in the same order (invariant 9). The loops
+//! are compiled twice, with and without the test of sphere packs (`SPHERES`), and the tree picks
+//! one: a mesh's loop carries no sphere code. The packet
 //! traversal (`bvh4_packet.rs`) replays this order per ray: it tests leaves with this file's
 //! `leaf_closest`, and repeats its closest-hit loop (`finish_alone`, over a lane's rebuilt stack):
 //! a change to the loop here must be made there too (`packet_tests.rs` fails otherwise).
@@ -187,8 +189,8 @@ impl Bvh4 {
     }
 
     /// A leaf's shapes against one ray, as closest-hit tests them: each with the best distance
-    /// so far (`t_best`, `best` updated), a shape kept only if strictly nearer; triangle leaves
-    /// four at a time. The packet path (`bvh4_packet.rs`) calls it for each of its lanes, so both
+    /// so far (`t_best`, `best` updated), a shape kept only if strictly nearer; leaves of
+    /// triangle or sphere packs four at a time. `SPHERES` as for `leaf_packs`. The packet path (`bvh4_packet.rs`) calls it for each of its lanes, so both
     /// paths test a leaf with the same operations.
     #[inline(always)]
     pub(super) fn leaf_closest<const SPHERES: bool>(
@@ -233,7 +235,8 @@ impl Bvh4 {
                 }
             }
             LeafPacks::None => {
-                let (first, last) = (child.index as usize, (child.index + child.count) as usize);
+                let first = child.index as usize;
+                let last = first + child.count as usize;
                 for (j, shape) in self.shapes[first..last].iter().enumerate() {
                     if let Some(h) = shape.candidate_sheared(ray, shear, *t_best, conservative) {
                         *t_best = h.t;
@@ -330,7 +333,8 @@ impl Bvh4 {
                 }
             }
             LeafPacks::None => {
-                let (first, last) = (child.index as usize, (child.index + child.count) as usize);
+                let first = child.index as usize;
+                let last = first + child.count as usize;
                 for shape in &self.shapes[first..last] {
                     if shape
                         .candidate_sheared(ray, &mut tr.shear, t_max, conservative)
