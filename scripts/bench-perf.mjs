@@ -620,6 +620,15 @@ if (existsSync(path.join(root, "docs", "performance-embree.md"))) {
   );
   L.push("");
 }
+if (existsSync(path.join(root, "docs", "performance-lessons.md"))) {
+  L.push("## Every lesson's full frame (the felt goal: under 50 ms on 2 workers)");
+  L.push("");
+  L.push(
+    "Each lesson's own scene at its own size, Chromium on 2 workers (SIMD and plain, warm and first frame) and the native CLI: " +
+      "[docs/performance-lessons.md](performance-lessons.md) (`npm run bench:lessons`).",
+  );
+  L.push("");
+}
 const notes = path.join(root, "docs", "performance-notes.md");
 if (existsSync(notes)) {
   L.push(readFileSync(notes, "utf8").trim());

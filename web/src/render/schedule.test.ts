@@ -30,14 +30,17 @@ describe("balancedTiles", () => {
     }
   });
 
-  it("hands out tiles in decreasing size: big first, at most 8×8 at the end", () => {
+  it("hands out tiles in decreasing size: big first, at most 16×16 at the end", () => {
     const tiles = balancedTiles(512, 512, { workers: 2 });
     const sides = tiles.map((t) => Math.max(t.w, t.h));
     expect(sides[0]).toBe(64);
     for (let i = 1; i < sides.length; i++) expect(sides[i]).toBeLessThanOrEqual(sides[i - 1] ?? 0);
-    expect(sides.slice(-8).every((s) => s <= 8)).toBe(true);
-    // fewer messages than the old uniform 32×32 plan
+    expect(sides.slice(-8).every((s) => s <= 16)).toBe(true);
+    // fewer messages than the uniform 32×32 plan, and than the guided plan down to 8×8
     expect(tiles.length).toBeLessThan(makeTiles(512, 512, 32).length);
+    expect(tiles.length).toBeLessThan(
+      balancedTiles(512, 512, { workers: 2, minSize: 8, perWorker: 4 }).length,
+    );
   });
 
   it("starts at the centre", () => {
@@ -51,7 +54,13 @@ describe("balancedTiles", () => {
       seed = (seed * 1103515245 + 12345) % 2147483648;
       return seed / 2147483648;
     };
-    const worst = { balanced: 0, balancedWithOverhead: 0, uniform64: 0, uniform32WithOverhead: 0 };
+    const worst = {
+      balanced: 0,
+      balancedWithOverhead: 0,
+      fineTailWithOverhead: 0,
+      uniform64: 0,
+      uniform32WithOverhead: 0,
+    };
     for (let trial = 0; trial < 6; trial++) {
       // three objects 5–45× as costly per pixel as the background (glass, mirrors)
       const blobs = Array.from({ length: 3 }, () => [
@@ -71,11 +80,14 @@ describe("balancedTiles", () => {
         return c;
       };
       const ideal = cost({ index: 0, x: 0, y: 0, w: 512, h: 512 }) / 2;
-      const overhead = ideal / 10000; // one message round trip ≈ 0.01 % of a worker's frame
+      // A tile's page-thread cost, ≈ 0.2 ms against a worker's 20–150 ms frame (schedule.ts).
+      const overhead = ideal / 500;
       const ratio = (tiles: Tile[], ov: number) => simulateMakespan(tiles, 2, cost, ov).makespan / ideal;
       const plan = balancedTiles(512, 512, { workers: 2 });
+      const fineTail = balancedTiles(512, 512, { workers: 2, minSize: 8, perWorker: 4 });
       worst.balanced = Math.max(worst.balanced, ratio(plan, 0));
       worst.balancedWithOverhead = Math.max(worst.balancedWithOverhead, ratio(plan, overhead));
+      worst.fineTailWithOverhead = Math.max(worst.fineTailWithOverhead, ratio(fineTail, overhead));
       worst.uniform64 = Math.max(worst.uniform64, ratio(makeTiles(512, 512, 64), 0));
       worst.uniform32WithOverhead = Math.max(
         worst.uniform32WithOverhead,
@@ -83,9 +95,10 @@ describe("balancedTiles", () => {
       );
     }
     expect(worst.balanced).toBeLessThan(1.001);
-    expect(worst.balancedWithOverhead).toBeLessThan(1.01);
+    expect(worst.balancedWithOverhead).toBeLessThan(1.1);
     expect(worst.uniform64).toBeGreaterThan(1.02); // big tiles alone leave a worker idle at the end
-    expect(worst.balancedWithOverhead).toBeLessThan(worst.uniform32WithOverhead); // the old 32×32 plan
+    expect(worst.balancedWithOverhead).toBeLessThan(worst.uniform32WithOverhead); // the 32×32 plan
+    expect(worst.balancedWithOverhead).toBeLessThan(worst.fineTailWithOverhead); // down to 8×8
   });
 
   it("splits a tile into row-major sub-tiles", () => {

@@ -4,6 +4,13 @@
 // messages, little per-tile overhead), then, as the pixels left shrink, smaller and smaller tiles, so
 // the last tile any worker takes is small and no worker waits long for another at the end. Tiles
 // are still ordered from the centre outwards (the interesting part shows first).
+//
+// A tile is not free: Chromium's page thread spends ≈ 0.2 ms on each (its reply's message and
+// handler, painting, the next tile's postMessage and deadline timer: a CPU profile of the bench
+// page, docs/performance-notes.md), and both workers wait on that one thread. On a 400×300 lesson
+// whose frame traces in ≈ 13 ms per worker, the old tail (down to 8×8 tiles, 104 tiles a frame)
+// cost more than the tracing; stopping at 16×16 and shrinking later (perWorker 2: 56 tiles) made
+// those frames 1.2–1.6× faster and the 512² classroom's 1.03× (bench page, 6 alternating rounds).
 import { makeTiles, type Tile } from "./tiles";
 
 export interface BalanceOptions {
@@ -11,9 +18,9 @@ export interface BalanceOptions {
   workers: number;
   /** The largest tile side (the first tiles); default 64. */
   maxSize?: number;
-  /** The smallest tile side (the last tiles); default 8. */
+  /** The smallest tile side (the last tiles); default 16. */
   minSize?: number;
-  /** Keep at least this many tiles of the current size per worker in the pixels left; default 4. */
+  /** Keep at least this many tiles of the current size per worker in the pixels left; default 2. */
   perWorker?: number;
 }
 
@@ -34,9 +41,9 @@ export function splitTile(t: Omit<Tile, "index">, size: number): Omit<Tile, "ind
  */
 export function balancedTiles(width: number, height: number, opts: BalanceOptions): Tile[] {
   const maxSize = Math.max(1, Math.floor(opts.maxSize ?? 64));
-  const minSize = Math.max(1, Math.min(maxSize, Math.floor(opts.minSize ?? 8)));
+  const minSize = Math.max(1, Math.min(maxSize, Math.floor(opts.minSize ?? 16)));
   const workers = Math.max(1, Math.floor(opts.workers));
-  const perWorker = Math.max(1, opts.perWorker ?? 4);
+  const perWorker = Math.max(1, opts.perWorker ?? 2);
   const base = makeTiles(width, height, maxSize);
   let remaining = width * height;
   let size = maxSize;

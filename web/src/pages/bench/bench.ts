@@ -1,6 +1,7 @@
 // The performance bench page (web/bench.html): renders a scene with the app's own worker pool and
 // tile plan, N workers, the plain or the SIMD wasm build, and reports ms and rays per frame.
-// scripts/bench-perf.mjs drives it through window.rayTreeBench.run(); nothing here is app code.
+// scripts/bench-perf.mjs and scripts/bench-lessons.mjs drive it through window.rayTreeBench.run();
+// nothing here is app code.
 import classroomScene from "../../../../lessons/classroom/scene.json?raw";
 import { RenderPool, type RenderStats } from "../../render/pool";
 import type { WorkerLike } from "../../render/protocol";
