@@ -16,17 +16,13 @@ import { existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
+import { cliArgs, loadAverage, logger, median, runner } from "./bench-util.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const core = path.join(root, "wasm-core");
 const distDir = path.join(root, "target", "bench-dist");
 const outDir = path.join(root, "target", "bench-scenes");
-const args = process.argv.slice(2);
-const has = (name) => args.includes(name);
-const flag = (name, fallback) => {
-  const i = args.indexOf(name);
-  return i < 0 ? fallback : args[i + 1];
-};
+const { has, flag } = cliArgs();
 const RUNS = Math.max(1, Number(flag("--runs", "3")));
 const FRAMES = Math.max(1, Number(flag("--frames", "3")));
 const WARMUP = Math.max(0, Number(flag("--warmup", "3")));
@@ -38,18 +34,12 @@ const CHROMIUM = process.env.CHROMIUM_PATH ?? "/usr/bin/chromium";
 const PORT = 4329;
 const cores = os.cpus().length;
 const resultsFile = path.join(outDir, "lessons.json");
+const noBuild = has("--no-build");
+const reportOnly = has("--report-only");
 
-const log = (...a) => console.error("[bench:lessons]", ...a);
-const run = (cmd, argv, opts = {}) => {
-  log(`$ ${cmd} ${argv.join(" ")}`);
-  return execFileSync(cmd, argv, { stdio: ["ignore", "inherit", "inherit"], ...opts });
-};
-const median = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  const m = s.length >> 1;
-  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
-};
-const load = () => os.loadavg().map((x) => Number(x.toFixed(2)));
+const log = logger("bench:lessons");
+const run = runner(log);
+const load = loadAverage;
 
 const index = JSON.parse(readFileSync(path.join(root, "lessons", "index.json"), "utf8"));
 const lessons = index.order
@@ -63,7 +53,7 @@ const lessons = index.order
 if (lessons.length === 0) throw new Error(`--lessons ${only}: no such lesson in lessons/index.json`);
 
 async function measure() {
-  if (!has("--no-build")) {
+  if (!noBuild) {
     run("cargo", ["build", "--release", "--bin", "raytree"], { cwd: core });
     run("bash", [path.join(root, "scripts", "build-wasm.sh")]);
     run("npx", ["vite", "build", "--outDir", distDir, "--emptyOutDir"], { cwd: root });
@@ -132,8 +122,8 @@ async function measure() {
   };
 }
 
-const results = has("--report-only") ? JSON.parse(readFileSync(resultsFile, "utf8")) : await measure();
-if (!has("--report-only")) {
+const results = reportOnly ? JSON.parse(readFileSync(resultsFile, "utf8")) : await measure();
+if (!reportOnly) {
   mkdirSync(outDir, { recursive: true });
   writeFileSync(resultsFile, `${JSON.stringify(results, null, 1)}\n`);
 }

@@ -24,25 +24,14 @@ import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 import { PNG } from "pngjs";
+import { cliArgs, loadAverage, logger, median, runner, spread } from "./bench-util.mjs";
 import { bunnyScene } from "./bunny-scene.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const core = path.join(root, "wasm-core");
 const sceneDir = path.join(root, "target", "bench-scenes");
 const distDir = path.join(root, "target", "bench-dist");
-const args = process.argv.slice(2);
-const has = (name) => {
-  const i = args.indexOf(name);
-  if (i >= 0) args.splice(i, 1);
-  return i >= 0;
-};
-const flag = (name, fallback) => {
-  const i = args.indexOf(name);
-  if (i < 0) return fallback;
-  const v = args[i + 1];
-  args.splice(i, 2);
-  return v;
-};
+const { has, flag } = cliArgs();
 const RUNS = Math.max(1, Number(flag("--runs", "3")));
 const FRAMES = Math.max(1, Number(flag("--frames", "3")));
 const WARMUP = Math.max(0, Number(flag("--warmup", "3")));
@@ -61,18 +50,9 @@ const cores = os.cpus().length;
 const PORT = 4327;
 const CHROMIUM = process.env.CHROMIUM_PATH ?? "/usr/bin/chromium";
 
-const log = (...a) => console.error("[bench:perf]", ...a);
-const run = (cmd, argv, opts = {}) => {
-  log(`$ ${cmd} ${argv.join(" ")}`);
-  return execFileSync(cmd, argv, { stdio: ["ignore", "inherit", "inherit"], ...opts });
-};
-const load = () => os.loadavg().map((x) => Number(x.toFixed(2)));
-const median = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  const m = s.length >> 1;
-  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
-};
-const spread = (xs) => (xs.length > 1 ? (Math.max(...xs) - Math.min(...xs)) / median(xs) : 0);
+const log = logger("bench:perf");
+const run = runner(log);
+const load = loadAverage;
 
 const resultsFile = path.join(sceneDir, "results.json");
 const results = reportOnly
