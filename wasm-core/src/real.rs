@@ -14,24 +14,12 @@
 /// other). SSE's `min`/`max` are `Vec3`'s compare-and-select, v128's (`pmin`/`pmax`) take the
 /// operands the other way round (another answer on ±0 and NaN), so the tracer takes per-component
 /// minima and maxima with `vmin`/`vmax`/`min_elem`/`max_elem` below. Other targets keep `Vec3`.
-#[cfg(all(
-    any(
-        target_arch = "x86_64",
-        all(target_arch = "wasm32", target_feature = "simd128")
-    ),
-    not(feature = "f64")
-))]
+#[cfg(lanes4)]
 mod imp {
     pub type Real = f32;
     pub type V3 = glam::Vec3A;
 }
-#[cfg(all(
-    not(any(
-        target_arch = "x86_64",
-        all(target_arch = "wasm32", target_feature = "simd128")
-    )),
-    not(feature = "f64")
-))]
+#[cfg(all(not(lanes4), not(feature = "f64")))]
 mod imp {
     pub type Real = f32;
     pub type V3 = glam::Vec3;
@@ -46,17 +34,9 @@ pub use imp::{Real, V3};
 /// The vector type of the binary BVH's boxes and slab test (`accel/bvh.rs`, which the 4-wide
 /// BVH is built from): glam's `Vec3A` in the wasm build with simd128 (each step of the test one
 /// v128 operation, `entry_fast`'s first form), `V3` elsewhere (the scalar-select form).
-#[cfg(all(
-    target_arch = "wasm32",
-    target_feature = "simd128",
-    not(feature = "f64")
-))]
+#[cfg(lanes_v128)]
 pub type BoxV = glam::Vec3A;
-#[cfg(not(all(
-    target_arch = "wasm32",
-    target_feature = "simd128",
-    not(feature = "f64")
-)))]
+#[cfg(not(lanes_v128))]
 pub type BoxV = V3;
 
 /// World coordinates as read from the scene file (always f64, before re-centring on the camera).

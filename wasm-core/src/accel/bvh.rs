@@ -373,11 +373,7 @@ impl Bvh {
     /// `entry_fast` on v128 lanes (the simd128 build; elsewhere the scalar form below): the same operations and, for a finite
     /// `inv_dir` (the only case it is used for), the same result.
     #[inline(always)]
-    #[cfg(all(
-        target_arch = "wasm32",
-        target_feature = "simd128",
-        not(feature = "f64")
-    ))]
+    #[cfg(lanes_v128)]
     // The reference traversal's own v128 form (this tree is not the one the tracer traverses):
     // `pmin`/`pmax` here are what this form is, and it is tested against the scalar one.
     #[allow(clippy::disallowed_methods)]
@@ -400,11 +396,7 @@ impl Bvh {
     /// NaN). Compare-and-select `min_r`/`max_r`: wasm has no minNum instruction. Returns the
     /// entry distance (≥ 0), or +∞ for a miss.
     #[inline(always)]
-    #[cfg(not(all(
-        target_arch = "wasm32",
-        target_feature = "simd128",
-        not(feature = "f64")
-    )))]
+    #[cfg(not(lanes_v128))]
     fn entry_fast(node: &Node, origin: BoxV, inv_dir: BoxV, t_max: Real) -> Real {
         let t0 = (V3::from(node.min) - origin) * inv_dir;
         let t1 = (V3::from(node.max) - origin) * inv_dir;

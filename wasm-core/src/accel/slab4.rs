@@ -97,7 +97,7 @@ pub fn entries_scalar(b: &Boxes4, r: &SlabRay, t_max: Real) -> Entries {
 
 /// SSE: `minps`/`maxps` are `min_r`/`max_r` (the second operand when the first is not less or
 /// greater), `cmpleps` the hit test.
-#[cfg(all(target_arch = "x86_64", not(feature = "f64")))]
+#[cfg(lanes_sse)]
 #[inline(always)]
 pub fn entries(b: &Boxes4, r: &SlabRay, t_max: Real) -> Entries {
     use core::arch::x86_64::*;
@@ -127,11 +127,7 @@ pub fn entries(b: &Boxes4, r: &SlabRay, t_max: Real) -> Entries {
 
 /// v128 (the `+simd128` wasm build): `f32x4_pmin(b, a)` is `a < b ? a : b`, i.e. `min_r(a, b)`;
 /// `f32x4_pmax(b, a)` is `max_r(a, b)`.
-#[cfg(all(
-    target_arch = "wasm32",
-    target_feature = "simd128",
-    not(feature = "f64")
-))]
+#[cfg(lanes_v128)]
 #[inline(always)]
 pub fn entries(b: &Boxes4, r: &SlabRay, t_max: Real) -> Entries {
     use core::arch::wasm32::*;
@@ -163,14 +159,7 @@ pub fn entries(b: &Boxes4, r: &SlabRay, t_max: Real) -> Entries {
 }
 
 /// Targets without a 4-lane unit (and the f64 reference build): lane by lane.
-#[cfg(not(any(
-    all(target_arch = "x86_64", not(feature = "f64")),
-    all(
-        target_arch = "wasm32",
-        target_feature = "simd128",
-        not(feature = "f64")
-    )
-)))]
+#[cfg(not(lanes4))]
 #[inline(always)]
 pub fn entries(b: &Boxes4, r: &SlabRay, t_max: Real) -> Entries {
     entries_scalar(b, r, t_max)

@@ -69,7 +69,7 @@ pub fn entries_scalar(b: &Boxes4, c: usize, r: &Rays4, t_max: &[Real; 4]) -> (u3
 }
 
 /// SSE: `minps`/`maxps` are `min_r`/`max_r`, as in `slab4::entries`.
-#[cfg(all(target_arch = "x86_64", not(feature = "f64")))]
+#[cfg(lanes_sse)]
 #[inline(always)]
 pub fn entries(b: &Boxes4, c: usize, r: &Rays4, t_max: &[Real; 4]) -> (u32, [Real; 4]) {
     use core::arch::x86_64::*;
@@ -98,11 +98,7 @@ pub fn entries(b: &Boxes4, c: usize, r: &Rays4, t_max: &[Real; 4]) -> (u32, [Rea
 }
 
 /// v128: `f32x4_pmin(b, a)` is `min_r(a, b)`, `f32x4_pmax(b, a)` is `max_r(a, b)`.
-#[cfg(all(
-    target_arch = "wasm32",
-    target_feature = "simd128",
-    not(feature = "f64")
-))]
+#[cfg(lanes_v128)]
 #[inline(always)]
 pub fn entries(b: &Boxes4, c: usize, r: &Rays4, t_max: &[Real; 4]) -> (u32, [Real; 4]) {
     use core::arch::wasm32::*;
@@ -134,14 +130,7 @@ pub fn entries(b: &Boxes4, c: usize, r: &Rays4, t_max: &[Real; 4]) -> (u32, [Rea
 }
 
 /// Targets without a 4-lane unit (and the f64 reference build): lane by lane.
-#[cfg(not(any(
-    all(target_arch = "x86_64", not(feature = "f64")),
-    all(
-        target_arch = "wasm32",
-        target_feature = "simd128",
-        not(feature = "f64")
-    )
-)))]
+#[cfg(not(lanes4))]
 #[inline(always)]
 pub fn entries(b: &Boxes4, c: usize, r: &Rays4, t_max: &[Real; 4]) -> (u32, [Real; 4]) {
     entries_scalar(b, c, r, t_max)

@@ -99,7 +99,7 @@ pub fn test<F: FnMut(usize, Candidate) -> Option<Real>>(
     false
 }
 
-#[cfg(all(target_arch = "x86_64", not(feature = "f64")))]
+#[cfg(lanes_sse)]
 #[inline(always)]
 fn front(pack: &Sphere4, ray: &Ray, a: Real) -> Front {
     use core::arch::x86_64::*;
@@ -142,11 +142,7 @@ fn front(pack: &Sphere4, ray: &Ray, a: Real) -> Front {
     }
 }
 
-#[cfg(all(
-    target_arch = "wasm32",
-    target_feature = "simd128",
-    not(feature = "f64")
-))]
+#[cfg(lanes_v128)]
 #[inline(always)]
 fn front(pack: &Sphere4, ray: &Ray, a: Real) -> Front {
     use core::arch::wasm32::*;
@@ -189,14 +185,7 @@ fn front(pack: &Sphere4, ray: &Ray, a: Real) -> Front {
 }
 
 /// Targets without packs never call `test` (`ENABLED` is false); this keeps them compiling.
-#[cfg(not(any(
-    all(target_arch = "x86_64", not(feature = "f64")),
-    all(
-        target_arch = "wasm32",
-        target_feature = "simd128",
-        not(feature = "f64")
-    )
-)))]
+#[cfg(not(lanes4))]
 #[inline(always)]
 fn front(_: &Sphere4, _: &Ray, _: Real) -> Front {
     unreachable!("sphere packs are not built on this target")

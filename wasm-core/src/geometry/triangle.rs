@@ -50,11 +50,7 @@ impl Shear {
     /// The axes that become x, y and z, and the shear `(sx, sy, sz)`: for the 4-wide test, so
     /// unused where triangle packs are not built (`triangle4::ENABLED` false).
     #[inline(always)]
-    #[cfg_attr(
-        not(any(target_arch = "x86_64", target_feature = "simd128")),
-        allow(dead_code)
-    )]
-    #[cfg_attr(feature = "f64", allow(dead_code))]
+    #[cfg_attr(not(lanes4), allow(dead_code))]
     pub(crate) fn axes(&self) -> ([usize; 3], [Real; 3]) {
         ([self.kx, self.ky, self.kz], [self.sx, self.sy, self.sz])
     }

@@ -17,14 +17,7 @@ use super::{Candidate, Ray};
 use crate::real::{Real, V3};
 
 /// Whether packs are built and used on this target.
-pub const ENABLED: bool = cfg!(any(
-    all(target_arch = "x86_64", not(feature = "f64")),
-    all(
-        target_arch = "wasm32",
-        target_feature = "simd128",
-        not(feature = "f64")
-    )
-));
+pub const ENABLED: bool = cfg!(lanes4);
 
 /// Four triangles: `v[vertex][axis][lane]`. Unused lanes hold a triangle with three equal
 /// vertices, which no ray hits (`det` is exactly 0).
@@ -99,7 +92,7 @@ pub fn test<F: FnMut(usize, Candidate) -> Option<Real>>(
     false
 }
 
-#[cfg(all(target_arch = "x86_64", not(feature = "f64")))]
+#[cfg(lanes_sse)]
 #[inline(always)]
 fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
     use core::arch::x86_64::*;
@@ -200,11 +193,7 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
     }
 }
 
-#[cfg(all(
-    target_arch = "wasm32",
-    target_feature = "simd128",
-    not(feature = "f64")
-))]
+#[cfg(lanes_v128)]
 #[inline(always)]
 fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
     use core::arch::wasm32::*;
@@ -295,14 +284,7 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
 }
 
 /// Targets without packs never call `test` (`ENABLED` is false); this keeps them compiling.
-#[cfg(not(any(
-    all(target_arch = "x86_64", not(feature = "f64")),
-    all(
-        target_arch = "wasm32",
-        target_feature = "simd128",
-        not(feature = "f64")
-    )
-)))]
+#[cfg(not(lanes4))]
 #[inline(always)]
 fn front(_: &Tri4, _: &Ray, _: &Shear, _: Real) -> Front {
     unreachable!("triangle packs are not built on this target")
