@@ -57,6 +57,7 @@ describe("balancedTiles", () => {
     const worst = {
       balanced: 0,
       balancedWithOverhead: 0,
+      balancedWithSmallOverhead: 0,
       fineTailWithOverhead: 0,
       uniform64: 0,
       uniform32WithOverhead: 0,
@@ -87,6 +88,8 @@ describe("balancedTiles", () => {
       const fineTail = balancedTiles(512, 512, { workers: 2, minSize: 8, perWorker: 4 });
       worst.balanced = Math.max(worst.balanced, ratio(plan, 0));
       worst.balancedWithOverhead = Math.max(worst.balancedWithOverhead, ratio(plan, overhead));
+      // …and with messages nearly free (a fast machine), the plan still balances to within 1 %.
+      worst.balancedWithSmallOverhead = Math.max(worst.balancedWithSmallOverhead, ratio(plan, ideal / 10000));
       worst.fineTailWithOverhead = Math.max(worst.fineTailWithOverhead, ratio(fineTail, overhead));
       worst.uniform64 = Math.max(worst.uniform64, ratio(makeTiles(512, 512, 64), 0));
       worst.uniform32WithOverhead = Math.max(
@@ -96,6 +99,7 @@ describe("balancedTiles", () => {
     }
     expect(worst.balanced).toBeLessThan(1.001);
     expect(worst.balancedWithOverhead).toBeLessThan(1.1);
+    expect(worst.balancedWithSmallOverhead).toBeLessThan(1.01);
     expect(worst.uniform64).toBeGreaterThan(1.02); // big tiles alone leave a worker idle at the end
     expect(worst.balancedWithOverhead).toBeLessThan(worst.uniform32WithOverhead); // the 32×32 plan
     expect(worst.balancedWithOverhead).toBeLessThan(worst.fineTailWithOverhead); // down to 8×8
