@@ -13,6 +13,11 @@ step "cargo fmt --check"
 (cd wasm-core && cargo fmt --all --check)
 step "cargo clippy"
 (cd wasm-core && cargo clippy --workspace --all-targets -- -D warnings)
+# The f64 reference build (`--features f64`, the accuracy reference of `npm run bench`) must keep
+# compiling and stay lint-clean too; its `x as Real` casts, needed in the f32 build, are no-ops
+# there, hence the one lint allowed.
+step "cargo clippy (f64 reference build)"
+(cd wasm-core && cargo clippy --features f64 --all-targets -- -D warnings -A clippy::unnecessary_cast)
 step "cargo test --release"
 (cd wasm-core && cargo test --release)
 
