@@ -16,7 +16,7 @@ import { existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { cliArgs, loadAverage, logger, median, runner } from "./bench-util.mjs";
+import { buildBench, cliArgs, loadAverage, logger, median, runner } from "./bench-util.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const core = path.join(root, "wasm-core");
@@ -54,9 +54,7 @@ if (lessons.length === 0) throw new Error(`--lessons ${only}: no such lesson in 
 
 async function measure() {
   if (!noBuild) {
-    run("cargo", ["build", "--release", "--bin", "raytree"], { cwd: core });
-    run("bash", [path.join(root, "scripts", "build-wasm.sh")]);
-    run("npx", ["vite", "build", "--outDir", distDir, "--emptyOutDir"], { cwd: root });
+    buildBench(run, root, distDir);
   }
   if (!existsSync(path.join(distDir, "bench.html"))) throw new Error(`${distDir}/bench.html is missing: run without --no-build`);
   const samples = Object.fromEntries(lessons.map((l) => [l.id, { simd: [], plain: [], native: [] }]));

@@ -24,7 +24,7 @@ import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 import { PNG } from "pngjs";
-import { cliArgs, loadAverage, logger, median, runner, spread } from "./bench-util.mjs";
+import { buildBench, cliArgs, loadAverage, logger, median, runner, spread } from "./bench-util.mjs";
 import { bunnyScene } from "./bunny-scene.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
@@ -60,9 +60,7 @@ const results = reportOnly
   : await (async () => {
 // ------------------------------------------------------------------------------------------ 1. build
 if (!noBuild) {
-  run("cargo", ["build", "--release", "--bin", "raytree"], { cwd: core });
-  run("bash", [path.join(root, "scripts", "build-wasm.sh")]);
-  run("npx", ["vite", "build", "--outDir", distDir, "--emptyOutDir"], { cwd: root });
+  buildBench(run, root, distDir);
 }
 
 // ------------------------------------------------------------------------------------------ 2. scenes

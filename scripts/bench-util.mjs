@@ -2,6 +2,7 @@
 // command line, logging, running a build step, the load average and the statistics they quote.
 import { execFileSync } from "node:child_process";
 import os from "node:os";
+import path from "node:path";
 
 /** `--name` switches and `--name value` flags of `argv`, each taken out of it once read. */
 export function cliArgs(argv = process.argv.slice(2)) {
@@ -47,3 +48,13 @@ export const median = (xs) => {
 
 /** (max − min) / median: the spread of a set of timings. */
 export const spread = (xs) => (xs.length > 1 ? (Math.max(...xs) - Math.min(...xs)) / median(xs) : 0);
+
+/**
+ * Builds what the Chromium benchmarks run: the native CLI, both wasm builds and the site with its
+ * bench page, into `distDir` (target/bench-dist/, so the e2e tests' dist/ is left alone).
+ */
+export function buildBench(run, root, distDir) {
+  run("cargo", ["build", "--release", "--bin", "raytree"], { cwd: path.join(root, "wasm-core") });
+  run("bash", [path.join(root, "scripts", "build-wasm.sh")]);
+  run("npx", ["vite", "build", "--outDir", distDir, "--emptyOutDir"], { cwd: root });
+}
