@@ -7,30 +7,29 @@
 // differing cameras of the same size are compared and said to differ. A and B side by side or under
 // a swipe divider, and the difference view: the pixels whose 8-bit values differ by more than one
 // level, their count and share, the largest difference. Clicking a pixel selects it as usual; its B
-// tree is traced by the core and shown beside A's, and both trees' rays are marked by the tree diff
-// (data-diff = only-a, only-b or changed), computed from the two tree JSONs.
+// tree is traced by the core and shown beside A's, both trees' rays marked by the tree diff
+// (abTrees.ts).
 //
 // Hooks: [data-testid=ab-setting] (B's OPTION:VALUE; a text box with suggestions), ab-mode
 // (side, swipe, diff), ab-diff-count (the number of differing pixels; data-share, data-largest;
 // data-comparable="false" and no number when two revisions' images differ in size), ab-image-a /
-// ab-image-b / ab-image-diff, ab-swipe, ab-tree-b, ab-pin (and the editor's scene-pin: "Pin this
-// scene as B"), ab-pin-status, ab-camera-note; the panel's data-state is idle, rendering, done or
-// error.
+// ab-image-b / ab-image-diff, ab-swipe, ab-tree-b (abTrees.ts), ab-pin (and the editor's scene-pin:
+// "Pin this scene as B"), ab-pin-status, ab-camera-note; the panel's data-state is idle, rendering,
+// done or error, and its data-tree-diff "done" once a pixel's two trees have been compared.
 
 import { errorLines } from "../core/errors";
 import { type RayTree, TERM_NAMES, type ValidationResult } from "../core/types";
 import { type LoadedScene, optionsOf } from "../inspect/host";
-import { flatten } from "../inspect/treeText";
 import { el } from "../lib/dom";
 import { RenderPool } from "../render/pool";
 import { compareImages, differenceRgba } from "./abDiff";
+import { AbTrees } from "./abTrees";
 import type { ViewsHost } from "./host";
 import { PinKeeper } from "./pinKeeper";
 import { compareCameras, SceneB } from "./sceneB";
 import { pinLabel } from "./scenePin";
 import type { StatsImage } from "./stats";
 import type { StatsService } from "./statsRender";
-import { diffTrees } from "./treeDiff";
 import {
   AB_MODES,
   type AbMode,
@@ -83,14 +82,12 @@ export class AbPanel {
   private readonly canvasB: HTMLCanvasElement;
   private readonly canvasDiff: HTMLCanvasElement;
   private readonly swipe: HTMLInputElement;
-  private readonly trees: HTMLElement;
-  private readonly treeB: HTMLUListElement;
-  private readonly treeBStatus: HTMLElement;
+  /** The selected pixel's A and B trees, compared. */
+  private readonly trees: AbTrees;
   private readonly cameraNote: HTMLElement;
   private readonly pinStatus: HTMLElement;
   private readonly pinButtons: HTMLButtonElement[] = [];
   private seq = 0;
-  private treeSeq = 0;
   /** B's scene for ab=scene:…, in workers of its own (made on first use). */
   private readonly sceneB: SceneB;
   /** Whether B's image can be compared with A's pixel by pixel (false: the sizes differ). */
@@ -102,7 +99,7 @@ export class AbPanel {
     private readonly app: ViewsHost,
     private readonly service: StatsService,
     /** The main tree panel's list (A's rays get their data-diff there). */
-    private readonly treeA: HTMLElement,
+    treeA: HTMLElement,
     /** Where pinned revisions are kept per lesson (null: only in the page). */
     storage: Storage | null = null,
   ) {
@@ -159,27 +156,13 @@ export class AbPanel {
     for (const c of [this.canvasA, this.canvasB, this.canvasDiff])
       c.addEventListener("pointerdown", (ev) => this.pick(ev, c));
 
-    this.treeB = el("ul", {
-      class: "ab-tree-list",
-      "data-testid": "ab-tree-b",
-      "aria-label": "B's ray tree",
-    });
-    this.treeBStatus = el("p", { class: "hint" });
-    this.trees = el(
-      "div",
-      { class: "ab-trees" },
-      el(
-        "div",
-        {},
-        el("strong", {}, "B's tree"),
-        el(
-          "p",
-          { class: "hint" },
-          "marked: only in A (orange, in the tree panel), only in B (blue), colour changed (purple)",
-        ),
-        this.treeBStatus,
-        this.treeB,
-      ),
+    this.trees = new AbTrees(
+      app,
+      treeA,
+      (ab, x, y) => this.traceTreeB(ab, x, y),
+      () => {
+        this.root.dataset.treeDiff = "done";
+      },
     );
 
     this.root = el(
@@ -207,7 +190,7 @@ export class AbPanel {
         el("span", { "data-testid": "ab-diff-detail" }),
       ),
       this.images,
-      this.trees,
+      this.trees.root,
     );
 
     // Before the panel's own watchers: it may set the lesson's stored pin right away.
@@ -230,7 +213,7 @@ export class AbPanel {
     s.watch(optionsOf, () => this.update());
     s.watch(
       (st) => st.tree,
-      () => this.traceB(),
+      () => this.trees.update(),
     );
     s.watch(
       (st) => st.views.pin,
@@ -345,11 +328,10 @@ export class AbPanel {
     if (!ab || !scene) {
       this.root.dataset.state = "idle";
       this.images.hidden = true;
-      this.trees.hidden = true;
+      this.trees.clear();
       this.count.textContent = "";
       this.summary.textContent =
         "Choose a setting B to compare the image with (e.g. max_depth:1, offset:fixed, shadows:off).";
-      this.markA(null);
       return;
     }
     this.cameraNote.hidden = true;
@@ -370,7 +352,7 @@ export class AbPanel {
       ([sa, sb]) => {
         if (seq !== this.seq) return;
         this.show(sa, sb);
-        this.traceB();
+        this.trees.update();
       },
       (e: Error) => {
         if (seq !== this.seq || e.message === "cancelled") return;
@@ -391,10 +373,9 @@ export class AbPanel {
       const link = this.pins.linkPin;
       this.root.dataset.state = link && link !== "reading" ? "error" : "idle";
       this.images.hidden = true;
-      this.trees.hidden = true;
+      this.trees.clear();
       this.count.textContent = "";
       this.summary.textContent = rev.missing;
-      this.markA(null);
       return;
     }
     this.root.dataset.state = "rendering";
@@ -424,7 +405,7 @@ export class AbPanel {
           return Promise.all([this.service.get(runA), this.sceneB.stats(runB)]).then(([sa, sb]) => {
             if (seq !== this.seq) return;
             this.show(sa, sb);
-            this.traceB();
+            this.trees.update();
           });
         },
         (e: Error) => {
@@ -513,33 +494,6 @@ export class AbPanel {
     );
   }
 
-  /** Traces the selected pixel's B tree and marks both trees' differing rays. */
-  private traceB(): void {
-    const ab = this.app.state.views.ab;
-    const treeA = this.app.state.tree;
-    const seq = ++this.treeSeq;
-    if (!ab || !treeA) {
-      this.trees.hidden = !ab;
-      this.treeB.replaceChildren();
-      this.treeBStatus.textContent = ab ? "Select a pixel to compare its trees." : "";
-      this.markA(null);
-      return;
-    }
-    this.trees.hidden = false;
-    this.treeBStatus.textContent = "tracing B…";
-    const [x, y] = treeA.pixel;
-    this.traceTreeB(ab, x, y).then(
-      (treeB) => {
-        if (seq !== this.treeSeq || this.app.state.tree !== treeA) return;
-        this.showTrees(treeA, treeB);
-      },
-      (e: Error) => {
-        if (seq !== this.treeSeq || e.message === "cancelled") return;
-        this.treeBStatus.textContent = `B's tree could not be traced: ${errorLines(e.message).errors.join("; ")}`;
-      },
-    );
-  }
-
   /**
    * B's tree of pixel (x, y): A's scene with B's setting on the click tracer, or B's scene revision
    * with A's settings on B's own workers.
@@ -557,45 +511,5 @@ export class AbPanel {
         `the two revisions' images differ in size (${a.width}×${a.height} and ${cam.width}×${cam.height}), so pixel ${x},${y} has no counterpart in B`,
       );
     return JSON.parse(await this.sceneB.trace(b.id, options, x, y)) as RayTree;
-  }
-
-  private showTrees(a: RayTree, b: RayTree): void {
-    const d = diffTrees(a, b);
-    this.markA(d.a);
-    this.treeB.dataset.pixel = `${b.pixel[0]},${b.pixel[1]}`;
-    this.treeB.replaceChildren(
-      ...flatten(b).map((f) => {
-        const n = f.node;
-        const mark = d.b.get(f.id);
-        const li = el(
-          "li",
-          {
-            class: "ab-row",
-            "data-testid": "ray-node",
-            "data-node-id": f.id,
-            "data-kind": n.kind,
-            "data-depth": String(n.depth),
-            "data-diff": mark,
-            "data-pruned": n.pruned ?? undefined,
-          },
-          `${"  ".repeat(f.level - 1)}${n.kind} depth ${n.depth}${n.pruned ? ` · pruned: ${n.pruned}` : ""} · colour (${n.color.map((c) => c.toFixed(3)).join(", ")})${mark ? ` · ${mark}` : ""}`,
-        );
-        li.style.paddingLeft = `${(f.level - 1) * 12}px`;
-        return li;
-      }),
-    );
-    const changed = [...d.a.values(), ...d.b.values()].length;
-    this.treeBStatus.textContent = `Pixel ${b.pixel[0]},${b.pixel[1]} → B rgb8 (${b.rgb8.join(", ")}), A rgb8 (${a.rgb8.join(", ")}) · ${d.a.size} of A's and ${d.b.size} of B's rays marked`;
-    this.treeB.dataset.marked = String(changed);
-    this.root.dataset.treeDiff = "done";
-  }
-
-  /** Sets (or clears) data-diff on the tree panel's rows of A's tree. */
-  private markA(marks: Map<string, string> | null): void {
-    for (const li of this.treeA.querySelectorAll<HTMLElement>("[data-testid=ray-node]")) {
-      const m = marks?.get(li.dataset.nodeId ?? "");
-      if (m) li.dataset.diff = m;
-      else delete li.dataset.diff;
-    }
   }
 }
