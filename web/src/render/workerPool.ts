@@ -2,7 +2,7 @@
 // inspection tracer (a RenderPool of one worker) and the labs' LabPool. One slot per worker; a scene
 // loaded into every worker by its scene id; tile lanes, each a TileScheduler whose generation cancels
 // a run (tiles of an older generation are dropped when they come back); request/response calls by
-// request id; and one place where a broken worker is stopped and replaced.
+// request id (requests.ts); and one place where a broken worker is stopped and replaced.
 //
 // Workers answer messages in order, one reply each (protocol.ts), so each slot keeps the messages it
 // posted in order and the oldest one is the one its worker is running. That message has a deadline:
@@ -18,6 +18,7 @@
 // The lanes themselves are in tileLane.ts. Error texts from workers are the core's, passed on
 // untouched.
 import type { FromWorker, ToWorker, WorkerLike } from "./protocol";
+import { type Pending, type RequestFields, type RequestReply, Requests, type RequestType } from "./requests";
 import {
   type LaneHost,
   type LaneOptions,
@@ -29,14 +30,9 @@ import {
   type TileReply,
 } from "./tileLane";
 
+export type { RequestFields, RequestReply, RequestType } from "./requests";
 export type { LaneOptions, Slot, TileJob, TileKind, TileReply, TileRunHandlers } from "./tileLane";
 export { SPLIT_ON_OVERRUN, TILE_KILL_LIMIT, TileLane } from "./tileLane";
-
-/** The request/response messages; each is answered by a reply of the same type or a request-error. */
-export type RequestType = "trace" | "info" | "sweep-render";
-export type RequestReply<T extends RequestType = RequestType> = Extract<FromWorker, { type: T }>;
-/** The fields of a request message besides its type and the request id the pool adds. */
-export type RequestFields<T extends RequestType> = Omit<Extract<ToWorker, { type: T }>, "type" | "requestId">;
 
 /**
  * Milliseconds a worker may spend on one message, counted from when it starts on it (when the
@@ -138,15 +134,6 @@ interface Load {
   reject(e: Error): void;
 }
 
-interface Pending {
-  slot: SlotRecord;
-  type: RequestType;
-  /** Rejected by abandonRequests(): no longer waited for. */
-  abandoned: boolean;
-  resolve(reply: FromWorker): void;
-  reject(e: Error): void;
-}
-
 const seconds = (ms: number) => `${Math.round(ms / 100) / 10} s`;
 export interface WorkerPoolOptions {
   /** Names the pool in the error thrown for an empty worker list. */
@@ -163,7 +150,7 @@ export class WorkerPool {
   private readonly records: SlotRecord[];
   private readonly make: (() => WorkerLike) | null;
   private readonly lanes = new Map<TileKind, TileLane<TileKind>>();
-  private readonly pending = new Map<number, Pending>();
+  private readonly requests = new Requests();
   private readonly deadlines: Deadlines;
   private readonly clock: () => number;
   private readonly startError: string;
@@ -172,7 +159,6 @@ export class WorkerPool {
    * what the worker it replaces had.
    */
   private readonly sceneTexts = new Map<number, string>();
-  private nextRequest = 1;
   private latestLoad: Load | null = null;
   /** Set by terminate() or when the pool gives up: nothing is posted any more, new calls reject. */
   private deadReason: string | null = null;
@@ -301,20 +287,10 @@ export class WorkerPool {
     if (this.deadReason !== null) return Promise.reject(new Error(this.deadReason));
     const record = this.records[slot];
     if (!record) return Promise.reject(new Error(`there is no worker ${slot}`));
-    const requestId = this.nextRequest++;
-    return new Promise<V>((resolve, reject) => {
-      record.requests += 1;
-      const pending: Pending = {
-        slot: record,
-        type,
-        abandoned: false,
-        resolve: (reply) => resolve(read(reply as RequestReply<T>)),
-        reject,
-      };
-      this.pending.set(requestId, pending);
-      const msg = { ...fields, type, requestId } as unknown as ToWorker;
-      this.post(record, msg, { kind: "request", requestId, pending }, deadlineMs);
-    });
+    const { requestId, pending, promise } = this.requests.open(record, type, read);
+    const msg = { ...fields, type, requestId } as unknown as ToWorker;
+    this.post(record, msg, { kind: "request", requestId, pending }, deadlineMs);
+    return promise;
   }
 
   /**
@@ -322,9 +298,7 @@ export class WorkerPool {
    * after the grace period gets its worker replaced (so what is posted next does not wait for it).
    */
   abandonRequests(reason: string): void {
-    if (this.pending.size === 0) return;
-    this.rejectPending(reason);
-    this.staled();
+    if (this.requests.abandonAll(reason)) this.staled();
   }
 
   /**
@@ -336,16 +310,7 @@ export class WorkerPool {
     this.deadReason = reason;
     for (const lane of this.lanes.values()) lane.cancel();
     for (const slot of this.records) this.retire(slot);
-    this.rejectPending(reason);
-  }
-
-  private rejectPending(message: string): void {
-    for (const [id, p] of this.pending) {
-      this.pending.delete(id);
-      p.slot.requests -= 1;
-      p.abandoned = true;
-      p.reject(new Error(message));
-    }
+    this.requests.abandonAll(reason);
   }
 
   private attach(slot: SlotRecord): void {
@@ -504,11 +469,8 @@ export class WorkerPool {
       );
     } else if (job?.kind === "tile") {
       job.lane.killed(job, reason, overran);
-    } else if (job?.kind === "request" && !job.pending.abandoned) {
-      this.pending.delete(job.requestId);
-      job.pending.slot.requests -= 1;
-      job.pending.abandoned = true;
-      job.pending.reject(new Error(`${reason}, so its worker was replaced`));
+    } else if (job?.kind === "request") {
+      this.requests.fail(job.requestId, job.pending, reason);
     }
     this.pruneTexts();
     this.dispatch();
@@ -616,15 +578,7 @@ export class WorkerPool {
       case "sweep-render":
       case "request-error": {
         const p = this.take(slot, (j) => j.kind === "request" && j.requestId === msg.requestId);
-        const pending = p?.job.kind === "request" ? p.job.pending : null;
-        if (pending && !pending.abandoned) {
-          this.pending.delete(msg.requestId);
-          pending.slot.requests -= 1;
-          if (msg.type === "request-error") pending.reject(new Error(msg.error));
-          else if (msg.type !== pending.type)
-            pending.reject(new Error(`a ${pending.type} request got a ${msg.type} reply`));
-          else pending.resolve(msg);
-        }
+        this.requests.answer(msg, p?.job.kind === "request" ? p.job.pending : null);
         // A worker without requests may take tiles again (LabPool keeps mask tiles off busy ones).
         this.dispatch();
         return;
