@@ -10,8 +10,9 @@
 //  5. times POV-Ray 3.7 on the same scenes (`raytree export-pov`; its own "Trace Time"),
 //     installing Debian's povray with apt-get when it is missing;
 //  6. compares the images (native, wasm, wasm SIMD) and profiles the native CLI with perf;
-//  7. writes docs/performance.md (and target/bench-scenes/results.json);
-//  8. runs the Embree comparison on the mesh scenes (scripts/bench-embree.mjs) unless --no-embree.
+//  7. runs the Embree comparison on the mesh scenes (scripts/bench-embree.mjs) unless --no-embree;
+//  8. writes target/bench-scenes/results.json and docs/performance.md (scripts/bench-perf-report.mjs,
+//     which links the Embree and lesson reports and ends with docs/performance-notes.md).
 // Every figure is the median of --runs rounds (default 3); in a round every contender renders
 // --frames frames in a row (default 3; after --warmup untimed frames in Chromium, default 3) and
 // counts its fastest, the usual defence of a timing against a noisy machine, applied to all alike.

@@ -43,21 +43,22 @@ export class Requests {
     read: (reply: RequestReply<T>) => V,
   ): { requestId: number; pending: Pending; promise: Promise<V> } {
     const requestId = this.next++;
-    let pending: Pending | undefined;
-    const promise = new Promise<V>((resolve, reject) => {
-      pending = {
-        slot,
-        type,
-        abandoned: false,
-        resolve: (reply) => resolve(read(reply as RequestReply<T>)),
-        reject,
-      };
+    let resolve: (value: V) => void = () => {};
+    let reject: (e: Error) => void = () => {};
+    const promise = new Promise<V>((res, rej) => {
+      resolve = res;
+      reject = rej;
     });
-    // The executor ran synchronously: `pending` is set.
-    const p = pending as Pending;
+    const pending: Pending = {
+      slot,
+      type,
+      abandoned: false,
+      resolve: (reply) => resolve(read(reply as RequestReply<T>)),
+      reject: (e) => reject(e),
+    };
     slot.requests += 1;
-    this.pending.set(requestId, p);
-    return { requestId, pending: p, promise };
+    this.pending.set(requestId, pending);
+    return { requestId, pending, promise };
   }
 
   /** The worker's answer to its request `pending` (null: none is known by the answer's id). */
