@@ -51,7 +51,8 @@ impl Sphere4 {
     }
 }
 
-/// The lanes' quadratics, and the mask of lanes whose discriminant is not negative.
+/// The lanes' quadratics, and the mask of lanes (among those asked for) whose discriminant is
+/// not negative; made only when there is one.
 struct Front {
     pass: u32,
     f: [[Real; 4]; 3],
@@ -77,8 +78,11 @@ pub fn test<F: FnMut(usize, Candidate) -> Option<Real>>(
     if !(a > 0.0) || !a.is_finite() {
         return false;
     }
-    let f = front(pack, ray, a);
-    let mut bits = f.pass & lanes;
+    // Most packs have no lane that passes: they return before any lane's values are stored.
+    let Some(f) = front(pack, ray, a, lanes) else {
+        return false;
+    };
+    let mut bits = f.pass;
     while bits != 0 {
         let lane = bits.trailing_zeros() as usize;
         bits &= bits - 1;
@@ -101,7 +105,7 @@ pub fn test<F: FnMut(usize, Candidate) -> Option<Real>>(
 
 #[cfg(lanes_sse)]
 #[inline(always)]
-fn front(pack: &Sphere4, ray: &Ray, a: Real) -> Front {
+fn front(pack: &Sphere4, ray: &Ray, a: Real, lanes: u32) -> Option<Front> {
     use core::arch::x86_64::*;
     let (o, d) = (ray.origin, ray.dir);
     // SAFETY: SSE is part of the x86-64 baseline; every load and store is of a whole
@@ -124,27 +128,27 @@ fn front(pack: &Sphere4, ray: &Ray, a: Real) -> Front {
         let py = _mm_add_ps(fy, _mm_mul_ps(s, dy));
         let pz = _mm_add_ps(fz, _mm_mul_ps(s, dz));
         let disc = _mm_sub_ps(ld(&pack.r2), dot(px, py, pz, px, py, pz));
-        let pass = _mm_movemask_ps(_mm_cmpge_ps(disc, _mm_setzero_ps())) as u32;
-        let mut out = Front {
-            pass,
-            f: [[0.0; 4]; 3],
-            b_half: [0.0; 4],
-            disc: [0.0; 4],
-        };
-        if pass != 0 {
-            _mm_storeu_ps(out.f[0].as_mut_ptr(), fx);
-            _mm_storeu_ps(out.f[1].as_mut_ptr(), fy);
-            _mm_storeu_ps(out.f[2].as_mut_ptr(), fz);
-            _mm_storeu_ps(out.b_half.as_mut_ptr(), b_half);
-            _mm_storeu_ps(out.disc.as_mut_ptr(), disc);
+        let pass = _mm_movemask_ps(_mm_cmpge_ps(disc, _mm_setzero_ps())) as u32 & lanes;
+        if pass == 0 {
+            return None;
         }
-        out
+        let lanes = |v: __m128| {
+            let mut a = [0.0f32; 4];
+            _mm_storeu_ps(a.as_mut_ptr(), v);
+            a
+        };
+        Some(Front {
+            pass,
+            f: [lanes(fx), lanes(fy), lanes(fz)],
+            b_half: lanes(b_half),
+            disc: lanes(disc),
+        })
     }
 }
 
 #[cfg(lanes_v128)]
 #[inline(always)]
-fn front(pack: &Sphere4, ray: &Ray, a: Real) -> Front {
+fn front(pack: &Sphere4, ray: &Ray, a: Real, lanes: u32) -> Option<Front> {
     use core::arch::wasm32::*;
     let (o, d) = (ray.origin, ray.dir);
     // SAFETY: each load reads one whole `[f32; 4]`; `v128_load` needs no alignment.
@@ -165,29 +169,28 @@ fn front(pack: &Sphere4, ray: &Ray, a: Real) -> Front {
     let py = f32x4_add(fy, f32x4_mul(s, dy));
     let pz = f32x4_add(fz, f32x4_mul(s, dz));
     let disc = f32x4_sub(ld(&pack.r2), dot(px, py, pz, px, py, pz));
-    let pass = i32x4_bitmask(f32x4_ge(disc, f32x4_splat(0.0))) as u32;
-    let mut out = Front {
-        pass,
-        f: [[0.0; 4]; 3],
-        b_half: [0.0; 4],
-        disc: [0.0; 4],
-    };
-    if pass != 0 {
-        // SAFETY: each store writes one whole `[f32; 4]`; `v128_store` needs no alignment.
-        let st = |v: &mut [f32; 4], x: v128| unsafe { v128_store(v.as_mut_ptr() as *mut v128, x) };
-        st(&mut out.f[0], fx);
-        st(&mut out.f[1], fy);
-        st(&mut out.f[2], fz);
-        st(&mut out.b_half, b_half);
-        st(&mut out.disc, disc);
+    let pass = i32x4_bitmask(f32x4_ge(disc, f32x4_splat(0.0))) as u32 & lanes;
+    if pass == 0 {
+        return None;
     }
-    out
+    let lanes = |v: v128| {
+        let mut a = [0.0f32; 4];
+        // SAFETY: the store writes one whole `[f32; 4]`; `v128_store` needs no alignment.
+        unsafe { v128_store(a.as_mut_ptr() as *mut v128, v) };
+        a
+    };
+    Some(Front {
+        pass,
+        f: [lanes(fx), lanes(fy), lanes(fz)],
+        b_half: lanes(b_half),
+        disc: lanes(disc),
+    })
 }
 
 /// Targets without packs never call `test` (`ENABLED` is false); this keeps them compiling.
 #[cfg(not(lanes4))]
 #[inline(always)]
-fn front(_: &Sphere4, _: &Ray, _: Real) -> Front {
+fn front(_: &Sphere4, _: &Ray, _: Real, _: u32) -> Option<Front> {
     unreachable!("sphere packs are not built on this target")
 }
 

@@ -42,7 +42,8 @@ impl Tri4 {
     }
 }
 
-/// The lanes' values up to the `t_max` test, and the mask of lanes that passed it.
+/// The lanes' values up to the `t_max` test, and the mask of lanes (among those asked for) that
+/// passed it; made only when one did.
 struct Front {
     pass: u32,
     /// `[vertex][axis][lane]` in the sheared frame (axes permuted: x, y, z).
@@ -67,8 +68,11 @@ pub fn test<F: FnMut(usize, Candidate) -> Option<Real>>(
     tris: impl Fn(usize) -> [V3; 3],
     mut on_hit: F,
 ) -> bool {
-    let f = front(pack, ray, shear, t_max);
-    let mut bits = f.pass & lanes;
+    // Most packs have no lane that passes: they return before any lane's values are stored.
+    let Some(f) = front(pack, ray, shear, t_max, lanes) else {
+        return false;
+    };
+    let mut bits = f.pass;
     while bits != 0 {
         let lane = bits.trailing_zeros() as usize;
         bits &= bits - 1;
@@ -94,7 +98,7 @@ pub fn test<F: FnMut(usize, Candidate) -> Option<Real>>(
 
 #[cfg(lanes_sse)]
 #[inline(always)]
-fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
+fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real, lanes: u32) -> Option<Front> {
     use core::arch::x86_64::*;
     let ([kx, ky, kz], [sx, sy, sz]) = shear.axes();
     let o = ray.origin;
@@ -115,7 +119,17 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
         let (p0x, p0y, p0z) = vert(0);
         let (p1x, p1y, p1z) = vert(1);
         let (p2x, p2y, p2z) = vert(2);
-        // a·b − c·d in f64, rounded once to f32: two lanes at a time.
+        // a·b − c·d in f64, rounded once to f32: four lanes at a time where the CPU has AVX
+        // (the native build for the building machine), else two. The same IEEE operations on
+        // each lane either way: an exact widening, an f64 product each, an f64 difference, one
+        // rounding to f32.
+        #[cfg(target_feature = "avx")]
+        let dop = |a: __m128, b: __m128, c: __m128, d: __m128| {
+            let ab = _mm256_mul_pd(_mm256_cvtps_pd(a), _mm256_cvtps_pd(b));
+            let cd = _mm256_mul_pd(_mm256_cvtps_pd(c), _mm256_cvtps_pd(d));
+            _mm256_cvtpd_ps(_mm256_sub_pd(ab, cd))
+        };
+        #[cfg(not(target_feature = "avx"))]
         let dop = |a: __m128, b: __m128, c: __m128, d: __m128| {
             let half = |a: __m128, b: __m128, c: __m128, d: __m128| {
                 let ab = _mm_mul_pd(_mm_cvtps_pd(a), _mm_cvtps_pd(b));
@@ -165,37 +179,32 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
             _mm_cmpeq_ps(det, zero),
             _mm_or_ps(bad_neg, bad_pos),
         );
-        let pass = (!_mm_movemask_ps(bad) & 0xF) as u32;
-        let mut f = Front {
-            pass,
-            p: [[[0.0; 4]; 3]; 3],
-            e: [[0.0; 4]; 3],
-            det: [0.0; 4],
-            t_scaled: [0.0; 4],
-        };
-        if pass != 0 {
-            let st = |dst: &mut [f32; 4], v: __m128| _mm_storeu_ps(dst.as_mut_ptr(), v);
-            for (i, (x, y, z)) in [(p0x, p0y, p0z), (p1x, p1y, p1z), (p2x, p2y, p2z)]
-                .into_iter()
-                .enumerate()
-            {
-                st(&mut f.p[i][0], x);
-                st(&mut f.p[i][1], y);
-                st(&mut f.p[i][2], z);
-            }
-            st(&mut f.e[0], e0);
-            st(&mut f.e[1], e1);
-            st(&mut f.e[2], e2);
-            st(&mut f.det, det);
-            st(&mut f.t_scaled, ts);
+        let pass = !(_mm_movemask_ps(bad) as u32) & lanes & 0xF;
+        if pass == 0 {
+            return None;
         }
-        f
+        let lanes = |v: __m128| {
+            let mut a = [0.0f32; 4];
+            _mm_storeu_ps(a.as_mut_ptr(), v);
+            a
+        };
+        Some(Front {
+            pass,
+            p: [
+                [lanes(p0x), lanes(p0y), lanes(p0z)],
+                [lanes(p1x), lanes(p1y), lanes(p1z)],
+                [lanes(p2x), lanes(p2y), lanes(p2z)],
+            ],
+            e: [lanes(e0), lanes(e1), lanes(e2)],
+            det: lanes(det),
+            t_scaled: lanes(ts),
+        })
     }
 }
 
 #[cfg(lanes_v128)]
 #[inline(always)]
-fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
+fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real, lanes: u32) -> Option<Front> {
     use core::arch::wasm32::*;
     let ([kx, ky, kz], [sx, sy, sz]) = shear.axes();
     let o = ray.origin;
@@ -252,15 +261,9 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
         f32x4_eq(det, zero),
         v128_or(bad_neg, bad_pos),
     );
-    let pass = (!(i32x4_bitmask(bad) as u32)) & 0xF;
+    let pass = !(i32x4_bitmask(bad) as u32) & lanes & 0xF;
     if pass == 0 {
-        return Front {
-            pass,
-            p: [[[0.0; 4]; 3]; 3],
-            e: [[0.0; 4]; 3],
-            det: [0.0; 4],
-            t_scaled: [0.0; 4],
-        };
+        return None;
     }
     let lanes = |v: v128| {
         [
@@ -270,7 +273,7 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
             f32x4_extract_lane::<3>(v),
         ]
     };
-    Front {
+    Some(Front {
         pass,
         p: [
             [lanes(p0x), lanes(p0y), lanes(p0z)],
@@ -280,13 +283,13 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real) -> Front {
         e: [lanes(e0), lanes(e1), lanes(e2)],
         det: lanes(det),
         t_scaled: lanes(ts),
-    }
+    })
 }
 
 /// Targets without packs never call `test` (`ENABLED` is false); this keeps them compiling.
 #[cfg(not(lanes4))]
 #[inline(always)]
-fn front(_: &Tri4, _: &Ray, _: &Shear, _: Real) -> Front {
+fn front(_: &Tri4, _: &Ray, _: &Shear, _: Real, _: u32) -> Option<Front> {
     unreachable!("triangle packs are not built on this target")
 }
 

@@ -15,7 +15,7 @@ mod parse;
 
 use crate::accel::{is_bounded, Bvh4};
 use crate::camera::{Camera, CameraSpec};
-use crate::geometry::{Candidate, GeomHit, Prim, Ray};
+use crate::geometry::{plane, Candidate, GeomHit, Prim, Ray, Shape};
 use crate::options::RenderOptions;
 use crate::real::{Real, WorldV3, V3};
 use serde::Serialize;
@@ -139,7 +139,8 @@ pub struct Scene {
     pub prims: Vec<Prim>,
     /// The hierarchy over the bounded primitives, when there are enough of them to pay for it.
     pub bvh: Option<Bvh4>,
-    /// Primitives outside the BVH (planes, or all of them without one), tested one by one.
+    /// Primitives outside the BVH, tested one by one: all of them without one; with one, the
+    /// unbounded ones, which are planes (`loose_plane` relies on it).
     pub loose: Vec<u32>,
     pub render: RenderOptions,
     /// World-space bounds of the bounded geometry, eye and lights (planes are unbounded).
@@ -199,10 +200,14 @@ impl Scene {
         let mut best: Option<(Candidate, u32)> = None;
         let mut t_best = t_max;
         for &i in &self.loose {
-            if let Some(c) = self.prims[i as usize]
-                .shape
-                .candidate(ray, t_best, conservative)
-            {
+            let c = if self.bvh.is_some() {
+                self.loose_plane(i, ray, t_best, conservative)
+            } else {
+                self.prims[i as usize]
+                    .shape
+                    .candidate(ray, t_best, conservative)
+            };
+            if let Some(c) = c {
                 t_best = c.t;
                 best = Some((c, i));
             }
@@ -219,15 +224,35 @@ impl Scene {
     /// `any_hit` with the choice of a conservative or a plain `t > 0` test.
     #[inline]
     pub fn any_hit_with(&self, ray: &Ray, t_max: Real, conservative: bool) -> bool {
-        self.loose.iter().any(|&i| {
-            self.prims[i as usize]
-                .shape
-                .candidate(ray, t_max, conservative)
-                .is_some()
-        }) || self
-            .bvh
-            .as_ref()
-            .is_some_and(|b| b.any_hit(ray, t_max, conservative))
+        match &self.bvh {
+            Some(bvh) => {
+                self.loose
+                    .iter()
+                    .any(|&i| self.loose_plane(i, ray, t_max, conservative).is_some())
+                    || bvh.any_hit(ray, t_max, conservative)
+            }
+            None => self.loose.iter().any(|&i| {
+                self.prims[i as usize]
+                    .shape
+                    .candidate(ray, t_max, conservative)
+                    .is_some()
+            }),
+        }
+    }
+
+    /// The candidate of loose primitive `i` of a scene with a BVH, which holds every bounded
+    /// primitive: a plane, tested without the dispatch over shapes. Through the dispatch, LLVM
+    /// prepared the sphere's and the triangle's per-ray values in the prologue of every
+    /// closest-hit and any-hit call, for rays that met only planes here (128² classroom: −5.8 %
+    /// instructions natively; docs/performance-notes.md, eighth pass).
+    #[inline(always)]
+    fn loose_plane(&self, i: u32, ray: &Ray, t_max: Real, conservative: bool) -> Option<Candidate> {
+        match self.prims[i as usize].shape {
+            Shape::Plane { point, normal } => {
+                plane::candidate(ray, point, normal, t_max, conservative)
+            }
+            _ => unreachable!("with a BVH, only planes are loose (`build_accel`)"),
+        }
     }
 
     /// Converts a local-frame point to world coordinates (f64).
