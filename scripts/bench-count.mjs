@@ -10,8 +10,10 @@
 //   the frame in 64×64 tiles as a worker does, F+1 times and once; the difference over F is one
 //   frame. `--no-liftoff --no-wasm-tier-up --single-threaded`: V8 compiles the whole module with
 //   TurboFan before it runs, on the main thread, so no tier-up or background compiler lands
-//   inside the counted frames. Counts repeat to within ≈ 1 % run to run (V8's garbage collector
-//   and JIT heuristics still vary a little).
+//   inside the counted frames. The native counts repeat exactly; the wasm counts to within
+//   ≈ 1–3 % run to run (V8's garbage collector and JIT heuristics still vary: one SIMD build's
+//   classroom gave 131.4 and 135.4 M in two runs on 2026-12-18), so a wasm difference under
+//   ≈ 3 % is not a finding.
 // With --base DIR (another checkout with its CLI and wasm built, e.g. `git worktree add /tmp/base
 // HEAD~1`, then `scripts/build-wasm.sh` and `cargo build --release --bin raytree` there) the same
 // is counted there, side by side, with this checkout's ratio to it.

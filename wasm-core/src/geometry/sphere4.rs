@@ -132,16 +132,16 @@ fn front(pack: &Sphere4, ray: &Ray, a: Real, lanes: u32) -> Option<Front> {
         if pass == 0 {
             return None;
         }
-        let lanes = |v: __m128| {
+        let unpack = |v: __m128| {
             let mut a = [0.0f32; 4];
             _mm_storeu_ps(a.as_mut_ptr(), v);
             a
         };
         Some(Front {
             pass,
-            f: [lanes(fx), lanes(fy), lanes(fz)],
-            b_half: lanes(b_half),
-            disc: lanes(disc),
+            f: [unpack(fx), unpack(fy), unpack(fz)],
+            b_half: unpack(b_half),
+            disc: unpack(disc),
         })
     }
 }
@@ -173,7 +173,7 @@ fn front(pack: &Sphere4, ray: &Ray, a: Real, lanes: u32) -> Option<Front> {
     if pass == 0 {
         return None;
     }
-    let lanes = |v: v128| {
+    let unpack = |v: v128| {
         let mut a = [0.0f32; 4];
         // SAFETY: the store writes one whole `[f32; 4]`; `v128_store` needs no alignment.
         unsafe { v128_store(a.as_mut_ptr() as *mut v128, v) };
@@ -181,9 +181,9 @@ fn front(pack: &Sphere4, ray: &Ray, a: Real, lanes: u32) -> Option<Front> {
     };
     Some(Front {
         pass,
-        f: [lanes(fx), lanes(fy), lanes(fz)],
-        b_half: lanes(b_half),
-        disc: lanes(disc),
+        f: [unpack(fx), unpack(fy), unpack(fz)],
+        b_half: unpack(b_half),
+        disc: unpack(disc),
     })
 }
 

@@ -55,12 +55,7 @@ impl Shear {
         ([self.kx, self.ky, self.kz], [self.sx, self.sy, self.sz])
     }
 
-    /// Not inlined natively: inlined, LLVM hoists its axis choice into the prologue of every
-    /// traversal, paid by rays that never meet a triangle (128² frame, native: classroom
-    /// −1.2 %, bunny −1.6 % instructions without it). Inlined in wasm, as before: there the
-    /// difference was within the count's noise (±2 %, V8's JIT and collector).
-    #[cfg_attr(target_arch = "wasm32", inline)]
-    #[cfg_attr(not(target_arch = "wasm32"), inline(never))]
+    #[inline]
     pub fn new(dir: V3) -> Shear {
         let d_abs = dir.abs();
         // Largest component of the direction becomes z; NaN directions fall through to a reject

@@ -183,7 +183,7 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real, lanes: u32) -> Opti
         if pass == 0 {
             return None;
         }
-        let lanes = |v: __m128| {
+        let unpack = |v: __m128| {
             let mut a = [0.0f32; 4];
             _mm_storeu_ps(a.as_mut_ptr(), v);
             a
@@ -191,13 +191,13 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real, lanes: u32) -> Opti
         Some(Front {
             pass,
             p: [
-                [lanes(p0x), lanes(p0y), lanes(p0z)],
-                [lanes(p1x), lanes(p1y), lanes(p1z)],
-                [lanes(p2x), lanes(p2y), lanes(p2z)],
+                [unpack(p0x), unpack(p0y), unpack(p0z)],
+                [unpack(p1x), unpack(p1y), unpack(p1z)],
+                [unpack(p2x), unpack(p2y), unpack(p2z)],
             ],
-            e: [lanes(e0), lanes(e1), lanes(e2)],
-            det: lanes(det),
-            t_scaled: lanes(ts),
+            e: [unpack(e0), unpack(e1), unpack(e2)],
+            det: unpack(det),
+            t_scaled: unpack(ts),
         })
     }
 }
@@ -265,7 +265,7 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real, lanes: u32) -> Opti
     if pass == 0 {
         return None;
     }
-    let lanes = |v: v128| {
+    let unpack = |v: v128| {
         [
             f32x4_extract_lane::<0>(v),
             f32x4_extract_lane::<1>(v),
@@ -276,13 +276,13 @@ fn front(pack: &Tri4, ray: &Ray, shear: &Shear, t_max: Real, lanes: u32) -> Opti
     Some(Front {
         pass,
         p: [
-            [lanes(p0x), lanes(p0y), lanes(p0z)],
-            [lanes(p1x), lanes(p1y), lanes(p1z)],
-            [lanes(p2x), lanes(p2y), lanes(p2z)],
+            [unpack(p0x), unpack(p0y), unpack(p0z)],
+            [unpack(p1x), unpack(p1y), unpack(p1z)],
+            [unpack(p2x), unpack(p2y), unpack(p2z)],
         ],
-        e: [lanes(e0), lanes(e1), lanes(e2)],
-        det: lanes(det),
-        t_scaled: lanes(ts),
+        e: [unpack(e0), unpack(e1), unpack(e2)],
+        det: unpack(det),
+        t_scaled: unpack(ts),
     })
 }
 
