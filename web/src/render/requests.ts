@@ -3,6 +3,7 @@
 // counts on its slot while it waits (LabPool keeps mask tiles off a worker with requests). One
 // that is abandoned, or whose worker died on it, is rejected at once and forgotten: a late reply is
 // dropped. Posting, deadlines and replacing workers stay the pool's (workerPool.ts).
+import { deferred } from "../lib/deferred";
 import type { FromWorker, ToWorker } from "./protocol";
 
 /** The request/response messages; each is answered by a reply of the same type or a request-error. */
@@ -43,12 +44,7 @@ export class Requests {
     read: (reply: RequestReply<T>) => V,
   ): { requestId: number; pending: Pending; promise: Promise<V> } {
     const requestId = this.next++;
-    let resolve: (value: V) => void = () => {};
-    let reject: (e: Error) => void = () => {};
-    const promise = new Promise<V>((res, rej) => {
-      resolve = res;
-      reject = rej;
-    });
+    const { promise, resolve, reject } = deferred<V>();
     const pending: Pending = {
       slot,
       type,

@@ -17,6 +17,7 @@
 //
 // The lanes themselves are in tileLane.ts. Error texts from workers are the core's, passed on
 // untouched.
+import { deferred } from "../lib/deferred";
 import type { FromWorker, ToWorker, WorkerLike } from "./protocol";
 import { type Pending, type RequestFields, type RequestReply, Requests, type RequestType } from "./requests";
 import {
@@ -237,12 +238,7 @@ export class WorkerPool {
     if (this.deadReason !== null) return Promise.reject(new Error(this.deadReason));
     const latest = this.latestLoad;
     if (latest && !latest.settled && latest.sceneId === sceneId) return latest.promise;
-    let resolve: (info: string) => void = () => {};
-    let reject: (e: Error) => void = () => {};
-    const promise = new Promise<string>((res, rej) => {
-      resolve = res;
-      reject = rej;
-    });
+    const { promise, resolve, reject } = deferred<string>();
     const load: Load = {
       sceneId,
       promise,
