@@ -14,6 +14,7 @@ import { emptyState, optionsJsonOf, serializeState, tracerOptions, type UrlState
 import { RenderPool } from "../render/pool";
 import type { WorkerLike } from "../render/protocol";
 import { simdPreference, workerName } from "../render/simd";
+import { tracerWorker } from "../render/tracerWorker";
 import type { TeachHost, TeachState } from "../teach/host";
 import type { Lesson, LessonCatalog } from "../teach/lessons";
 import { withLessonSettings } from "../teach/lessonView";
@@ -129,10 +130,7 @@ export class App implements InspectHost, TeachHost, ViewsHost {
 
   makeWorker(): WorkerLike {
     if (this.workerFactory) return this.workerFactory();
-    return new Worker(new URL("../render/worker.ts", import.meta.url), {
-      type: "module",
-      name: workerName("raytree", this.simdPref),
-    }) as unknown as WorkerLike;
+    return tracerWorker(workerName("raytree", this.simdPref));
   }
 
   /** Changes the view (the URL follows, and every panel watching the changed part). */

@@ -2,7 +2,16 @@
 // order and answers each with exactly one reply: its result, or the error variant `failureFor` builds,
 // or, when the worker itself is broken (its wasm could not start, or trapped on this message), a
 // `fatal`, after which the pool terminates and replaces it.
+import type { WasmBuild } from "./simd";
 import type { Tile } from "./tiles";
+
+/**
+ * The page's first message to a tracer worker (tracerWorker.ts), before any ToWorker: the wasm module
+ * of `build` that the page compiled once for all its workers (wasmModule.ts), or null when it could
+ * not, and the worker then fetches and compiles its build itself. A module of another build than the
+ * worker's own is not used.
+ */
+export type InitWorker = { type: "init"; build: WasmBuild; module: WebAssembly.Module | null };
 
 export type ToWorker =
   | { type: "load"; sceneId: number; sceneJson: string }

@@ -12,7 +12,15 @@ import * as simdApi from "../wasm-pkg-simd/raytree_wasm.js";
 import initSimd, { Tracer as SimdTracer } from "../wasm-pkg-simd/raytree_wasm.js";
 import simdUrl from "../wasm-pkg-simd/raytree_wasm_bg.wasm?url";
 import { countMask, maskToRgba } from "./mask";
-import { type FromWorker, failureFor, isTrap, type ToWorker, trapText, treeSizeProblem } from "./protocol";
+import {
+  type FromWorker,
+  failureFor,
+  type InitWorker,
+  isTrap,
+  type ToWorker,
+  trapText,
+  treeSizeProblem,
+} from "./protocol";
 import { chooseBuild, type WasmBuild } from "./simd";
 
 declare const self: DedicatedWorkerGlobalScope;
@@ -33,8 +41,16 @@ let broken: string | null = null;
 let sceneId = -1;
 let options = "";
 let camera: string | null = null;
-const ready =
-  build === "simd" ? initSimd({ module_or_path: simdUrl }) : initPlain({ module_or_path: plainUrl });
+// The wasm starts with the module the page sends in its "init" message (compiled once for all its
+// workers: wasmModule.ts), or, without one, from this build's file.
+let given: ((module: WebAssembly.Module | null) => void) | null = null;
+const ready = new Promise<WebAssembly.Module | null>((resolve) => {
+  given = resolve;
+}).then((module) =>
+  build === "simd"
+    ? initSimd({ module_or_path: module ?? simdUrl })
+    : initPlain({ module_or_path: module ?? plainUrl }),
+);
 
 function send(msg: FromWorker, transfer: Transferable[] = []): void {
   self.postMessage(msg, transfer);
@@ -187,8 +203,14 @@ async function handle(msg: ToWorker): Promise<void> {
 
 // Messages are handled strictly in order (a tile must see the scene loaded before it).
 let chain: Promise<void> = Promise.resolve();
-self.onmessage = (ev: MessageEvent<ToWorker>) => {
-  chain = chain.then(() => handle(ev.data)).catch((e) => send({ type: "fatal", error: errorText(e) }));
+self.onmessage = (ev: MessageEvent<ToWorker | InitWorker>) => {
+  const msg = ev.data;
+  if (msg.type === "init") {
+    given?.(msg.build === build ? msg.module : null);
+    given = null;
+    return;
+  }
+  chain = chain.then(() => handle(msg)).catch((e) => send({ type: "fatal", error: errorText(e) }));
 };
 ready.then(
   () => send({ type: "ready", build }),

@@ -4,9 +4,9 @@
 // nothing here is app code.
 import classroomScene from "../../../../lessons/classroom/scene.json?raw";
 import { RenderPool, type RenderStats } from "../../render/pool";
-import type { WorkerLike } from "../../render/protocol";
 import { balancedTiles } from "../../render/schedule";
 import { simdPreference, type WasmBuild, workerName } from "../../render/simd";
+import { tracerWorker } from "../../render/tracerWorker";
 
 export interface BenchRequest {
   /** The scene JSON text (default: the default lesson). */
@@ -90,11 +90,7 @@ export async function run(req: BenchRequest = {}): Promise<BenchResult> {
   const pool = new RenderPool(
     {
       size: workers,
-      make: () =>
-        new Worker(new URL("../../render/worker.ts", import.meta.url), {
-          type: "module",
-          name,
-        }) as unknown as WorkerLike,
+      make: () => tracerWorker(name),
     },
     () => performance.now(),
     { inFlight: req.inFlight ?? 2 },

@@ -18,6 +18,7 @@ import { RenderPool } from "../../render/pool";
 import type { WorkerLike } from "../../render/protocol";
 import { simdPreference, workerName } from "../../render/simd";
 import { makeTiles } from "../../render/tiles";
+import { tracerWorker } from "../../render/tracerWorker";
 import { loadCatalog } from "../../teach/lessons";
 import { withLessonSettings } from "../../teach/lessonView";
 import { packParam, withPackParam } from "../../teach/pack";
@@ -45,11 +46,7 @@ if (packUrl)
     tracer: () =>
       new RenderPool({
         size: 1,
-        make: () =>
-          new Worker(new URL("../../render/worker.ts", import.meta.url), {
-            type: "module",
-            name: "raytree-pack-check",
-          }) as unknown as WorkerLike,
+        make: () => tracerWorker("raytree-pack-check"),
       }),
   });
 const parsed = parseState(location.search);
@@ -67,11 +64,7 @@ let tree: RayTree | null = null;
 let traceSeq = 0;
 
 const simd = simdPreference(location.search);
-const makeWorker = (): WorkerLike =>
-  new Worker(new URL("../../render/worker.ts", import.meta.url), {
-    type: "module",
-    name: workerName("raytree-embed", simd),
-  }) as unknown as WorkerLike;
+const makeWorker = (): WorkerLike => tracerWorker(workerName("raytree-embed", simd));
 const workers = state.workers ?? Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
 const pool = new RenderPool({ size: workers, make: makeWorker });
 const tracer = new RenderPool({ size: 1, make: makeWorker });
