@@ -182,17 +182,22 @@ export function performanceReport(results, docsDir) {
   L.push("## The first frame after a page load");
   L.push("");
   L.push(
-    "The first full frame of freshly started workers (V8 compiles the wasm with its baseline tier, Liftoff, and optimises hot functions while the frame runs) against a warm frame, 2 workers, median of the rounds. Goal (issue 15): no worse than **1.5×** a warm frame.",
+    "The first full frame on a freshly loaded page (a new browser context: nothing compiled, optimised or cached; the page loaded, the scene loaded on 2 workers, then one frame; V8 runs the wasm on its baseline tier, Liftoff, and optimises hot functions while the frame runs) against a warm frame, 2 workers, median of the rounds. Goal (issue 15): no worse than **1.5×** a warm frame. Beside it, the first frame of fresh workers in a page that has rendered before (the other measurements' workers): V8 keeps optimised code within the page's process, so those start faster, and before the ninth pass (docs/performance-notes.md) this table gave only them.",
   );
   L.push("");
-  L.push("| scene | build | first frame ms | warm frame ms | first ÷ warm | goal ≤ 1.5× |");
-  L.push("|---|---|---:|---:|---:|---|");
+  L.push("| scene | build | scene load ms (fresh page) | first frame ms (fresh page) | warm frame ms | first ÷ warm | goal ≤ 1.5× | fresh workers, used page: first ms (÷ warm) |");
+  L.push("|---|---|---:|---:|---:|---:|---|---:|");
   for (const s of scenes)
     for (const simd of ["plain", "simd"]) {
       const w = wasm[s.id]?.[`${simd}-2`];
-      if (!w || w.firstMs === undefined) continue;
-      const r = w.firstMs / w.ms;
-      L.push(`| ${s.id} | ${simd} | ${f1(w.firstMs)} | ${f1(w.ms)} | ${f2(r)} | ${r <= 1.5 ? "**met**" : `over by ${((r / 1.5 - 1) * 100).toFixed(0)} %`} |`);
+      if (!w || (w.firstMs === undefined && w.freshPage === undefined)) continue;
+      const used = w.firstMs === undefined ? "—" : `${f1(w.firstMs)} (${f2(w.firstMs / w.ms)})`;
+      const fresh = w.freshPage;
+      const r = fresh ? fresh.firstMs / w.ms : undefined;
+      const verdict = r === undefined ? "not measured" : r <= 1.5 ? "**met**" : `over by ${((r / 1.5 - 1) * 100).toFixed(0)} %`;
+      L.push(
+        `| ${s.id} | ${simd} | ${fresh ? f1(fresh.loadMs) : "—"} | ${fresh ? f1(fresh.firstMs) : "—"} | ${f1(w.ms)} | ${r === undefined ? "—" : f2(r)} | ${verdict} | ${used} |`,
+      );
     }
   L.push("");
   L.push("## Image identity (512×512, per channel, 8-bit)");

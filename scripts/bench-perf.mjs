@@ -6,7 +6,8 @@
 //     1,000 spheres, the Stanford bunny (scripts/bunny-scene.mjs) and a 100k+ triangle torus;
 //  3. times the native CLI with 1 thread and with every thread (`raytree render --stats`);
 //  4. times the wasm builds in headless Chromium (Debian's /usr/bin/chromium) on web/bench.html
-//     with 1 and 2 workers, plain and SIMD, through the app's own worker pool and tile plan;
+//     with 1 and 2 workers, plain and SIMD, through the app's own worker pool and tile plan, and
+//     the first frame after a page load (a new browser context per scene, build and round);
 //  5. times POV-Ray 3.7 on the same scenes (`raytree export-pov`; its own "Trace Time"),
 //     installing Debian's povray with apt-get when it is missing;
 //  6. compares the images (native, wasm, wasm SIMD) and profiles the native CLI with perf;
@@ -177,10 +178,29 @@ const browser = await chromium.launch({
   ],
 });
 let userAgent = "";
+const benchUrl = `http://127.0.0.1:${PORT}/lab/bench.html`;
+// The first frame after a page load as a student gets it: a new browser context (nothing of the
+// page compiled, optimised or cached), the page loaded, the scene loaded on 2 workers, one frame.
+// Fresh workers in the page already used (`firstMs` below) start faster: V8 keeps the module's
+// optimised code within the page's process.
+async function freshPageFrame(sceneJson, simd) {
+  const context = await browser.newContext();
+  try {
+    const p = await context.newPage();
+    p.on("pageerror", (e) => log(`bench page error: ${e.message}`));
+    await p.goto(benchUrl);
+    await p.waitForFunction(() => window.rayTreeBench?.ready === true);
+    const r = await p.evaluate((req) => window.rayTreeBench.run(req), { sceneJson, workers: 2, runs: 1, warmup: 0, simd });
+    if (r.build !== simd) throw new Error(`asked for the ${simd} build, the workers ran ${r.build}`);
+    return { ms: r.runs[0].ms, loadMs: r.loadMs };
+  } finally {
+    await context.close();
+  }
+}
 try {
   const page = await browser.newPage();
   page.on("pageerror", (e) => log(`bench page error: ${e.message}`));
-  await page.goto(`http://127.0.0.1:${PORT}/lab/bench.html`);
+  await page.goto(benchUrl);
   await page.waitForFunction(() => window.rayTreeBench?.ready === true);
   userAgent = await page.evaluate(() => navigator.userAgent);
   const texts = Object.fromEntries(scenes.map((s) => [s.id, readFileSync(s.path, "utf8")]));
@@ -194,6 +214,7 @@ try {
       }
       if (povray) add(s.id, "pov", fastest(Array.from({ length: FRAMES }, () => povRun(s)), (x) => x.ms));
       for (const simd of ["plain", "simd"]) {
+        add(s.id, `${simd}-fresh-page`, await freshPageFrame(texts[s.id], simd));
         for (const workers of [1, 2]) {
           const r = await page.evaluate((req) => window.rayTreeBench.run(req), {
             sceneJson: texts[s.id],
@@ -262,6 +283,15 @@ for (const s of scenes) {
       runs: xs,
       loadMs: median(xs.map((x) => x.loadMs)),
       firstMs: firsts.length ? median(firsts) : undefined,
+    };
+  }
+  for (const simd of ["plain", "simd"]) {
+    const xs = sm[`${simd}-fresh-page`];
+    if (!xs) continue;
+    wasm[s.id][`${simd}-2`].freshPage = {
+      firstMs: median(xs.map((x) => x.ms)),
+      loadMs: median(xs.map((x) => x.loadMs)),
+      all_ms: xs.map((x) => Math.round(x.ms * 10) / 10),
     };
   }
   if (sm.pov) {
