@@ -1,10 +1,10 @@
 // The tracer's wasm, compiled once per page and build, for every tracer worker of the page.
 //
 // Each worker used to fetch and compile the module itself, so a pool of N workers compiled it N
-// times, and a replaced worker (a trap, a timeout) compiled it again. A WebAssembly.Module posted to
-// a worker shares its compiled code. Measured on a freshly loaded page (2 SIMD workers, the
-// classroom, 12 alternating samples; docs/performance-notes.md, ninth pass): the scene load went
-// 90 → 60 ms; the first frame did not change measurably.
+// times, and a replaced worker (a trap, a timeout) compiled it again. A WebAssembly.Module can be
+// posted to a worker, which instantiates it without compiling. Measured on a freshly loaded page
+// (2 SIMD workers, the classroom, 12 alternating samples; docs/performance-notes.md, ninth pass):
+// the scene load went 90 → 60 ms; the first frame did not change measurably.
 //
 // No ?url import here, so unit tests can load this file: tracerWorker.ts supplies the URLs.
 
