@@ -4,7 +4,8 @@
 // image, not only the coarse frame). For each lesson in lessons/index.json, in rounds:
 //  - headless Chromium (Debian's /usr/bin/chromium) on web/bench.html, the app's own worker pool
 //    and tile plan, 2 workers, the SIMD and the plain wasm build: the fastest of --frames frames
-//    after --warmup untimed ones, and the first frame of the fresh workers;
+//    after --warmup untimed ones, the first frame of the fresh workers, and (SIMD) the first
+//    frame on a freshly loaded page (bench-util.mjs freshPageFrame);
 //  - the native CLI on every core (`raytree render --stats`), fastest of --frames, for comparison.
 // Every figure is the median of --runs rounds (default 3). Writes docs/performance-lessons.md and
 // target/bench-scenes/lessons.json. Builds the CLI, both wasm builds and the bench site first
@@ -16,7 +17,7 @@ import { existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { buildBench, cliArgs, loadAverage, logger, median, runner } from "./bench-util.mjs";
+import { buildBench, cliArgs, freshPageFrame, loadAverage, logger, median, runner } from "./bench-util.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const core = path.join(root, "wasm-core");
@@ -66,12 +67,13 @@ async function measure() {
   await new Promise((resolve) => server.stdout.once("data", resolve));
   const browser = await chromium.launch({ executablePath: CHROMIUM, args: ["--no-sandbox", "--disable-gpu"] });
   let userAgent = "";
+  const benchUrl = `http://127.0.0.1:${PORT}/lab/bench.html`;
   try {
     const page = await browser.newPage();
     const errors = [];
     page.on("pageerror", (e) => errors.push(e.message));
     page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
-    await page.goto(`http://127.0.0.1:${PORT}/lab/bench.html`);
+    await page.goto(benchUrl);
     await page.waitForFunction(() => window.rayTreeBench?.ready === true);
     userAgent = await page.evaluate(() => navigator.userAgent);
     for (let round = 1; round <= RUNS; round++) {
@@ -87,7 +89,16 @@ async function measure() {
           });
           if (r.build !== simd) throw new Error(`asked for the ${simd} build, the workers ran ${r.build}`);
           const best = r.runs.reduce((a, x) => (x.ms < a.ms ? x : a));
-          samples[l.id][simd].push({ ms: best.ms, firstMs: r.warmup[0]?.ms, rays: best.rays, loadMs: r.loadMs });
+          // The first frame on a freshly loaded page (what a student's click on a lesson link
+          // gets); `firstMs` is fresh workers' in this page, which V8 has warmed.
+          const fresh = simd === "simd" ? await freshPageFrame(browser, benchUrl, l.text, simd, (m) => errors.push(m)) : null;
+          samples[l.id][simd].push({
+            ms: best.ms,
+            firstMs: r.warmup[0]?.ms,
+            pageFirstMs: fresh?.ms,
+            rays: best.rays,
+            loadMs: r.loadMs,
+          });
         }
         const nat = Array.from({ length: FRAMES }, () => {
           const out = execFileSync(cli, ["render", l.file, "-o", "/dev/null", "--threads", String(cores), "--stats"], {
@@ -134,14 +145,14 @@ const L = [];
 L.push("# Every lesson's full frame");
 L.push("");
 L.push(
-  `Measured by \`npm run bench:lessons\` (scripts/bench-lessons.mjs) on ${results.date} UTC, on a machine with **${results.cores} cores** (${results.cpu}), median of ${results.runs} rounds. Chromium: ${chrome} headless (Debian's), web/bench.html with the app's own worker pool and tile plan, **2 workers**, the fastest of ${results.frames} frames after ${results.warmup} warm-up frames; "first frame" is the first frame of freshly started workers (V8's baseline tier still running part of the code). Native: \`raytree render --threads ${results.cores}\`, fastest of ${results.frames}. Every lesson's own scene file at its own size and settings.`,
+  `Measured by \`npm run bench:lessons\` (scripts/bench-lessons.mjs) on ${results.date} UTC, on a machine with **${results.cores} cores** (${results.cpu}), median of ${results.runs} rounds. Chromium: ${chrome} headless (Debian's), web/bench.html with the app's own worker pool and tile plan, **2 workers**, the fastest of ${results.frames} frames after ${results.warmup} warm-up frames; "first frame, fresh page" is the SIMD build's first frame on a freshly loaded page (a new browser context: nothing compiled, optimised or cached; V8's baseline tier still running part of the code), and in brackets the first frame of fresh workers in the bench page that has rendered before, which V8 has warmed. Native: \`raytree render --threads ${results.cores}\`, fastest of ${results.frames}. Every lesson's own scene file at its own size and settings.`,
 );
 L.push("");
 L.push(
   `Goal (issue 15, the felt goal): every lesson's full-resolution frame under **${GOAL_MS} ms** on 2 workers, so a dragged slider redraws the whole image, not only the coarse frame. The machine is a shared VM whose speed drifts by tens of percent from minute to minute (docs/performance-notes.md); the load average around each round is in \`target/bench-scenes/lessons.json\`.`,
 );
 L.push("");
-L.push(`| lesson | size | rays per frame | SIMD 2 workers ms | first frame ms | plain 2 workers ms | native ${results.cores} threads ms | goal < ${GOAL_MS} ms (SIMD) |`);
+L.push(`| lesson | size | rays per frame | SIMD 2 workers ms | first frame ms, fresh page (fresh workers) | plain 2 workers ms | native ${results.cores} threads ms | goal < ${GOAL_MS} ms (SIMD) |`);
 L.push("|---|---|---:|---:|---:|---:|---:|---|");
 let met = 0;
 for (const l of results.lessons) {
@@ -150,7 +161,7 @@ for (const l of results.lessons) {
   if (ok) met++;
   const rays = l.native[0]?.rays;
   L.push(
-    `| ${l.id} | ${l.width}×${l.height} | ${rays === undefined ? "—" : `${(rays / 1e3).toFixed(0)}k`} | ${f1(simd)} | ${f1(med(l.simd, "firstMs"))} | ${f1(med(l.plain, "ms"))} | ${f1(med(l.native, "ms"))} | ${ok ? "**met**" : `${(simd / GOAL_MS).toFixed(1)}× the goal`} |`,
+    `| ${l.id} | ${l.width}×${l.height} | ${rays === undefined ? "—" : `${(rays / 1e3).toFixed(0)}k`} | ${f1(simd)} | ${f1(med(l.simd, "pageFirstMs"))} (${f1(med(l.simd, "firstMs"))}) | ${f1(med(l.plain, "ms"))} | ${f1(med(l.native, "ms"))} | ${ok ? "**met**" : `${(simd / GOAL_MS).toFixed(1)}× the goal`} |`,
   );
 }
 L.push("");

@@ -26,7 +26,7 @@ import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 import { PNG } from "pngjs";
-import { buildBench, cliArgs, loadAverage, logger, median, runner, spread } from "./bench-util.mjs";
+import { buildBench, cliArgs, freshPageFrame, loadAverage, logger, median, runner, spread } from "./bench-util.mjs";
 import { bunnyScene } from "./bunny-scene.mjs";
 import { performanceReport } from "./bench-perf-report.mjs";
 
@@ -179,24 +179,6 @@ const browser = await chromium.launch({
 });
 let userAgent = "";
 const benchUrl = `http://127.0.0.1:${PORT}/lab/bench.html`;
-// The first frame after a page load as a student gets it: a new browser context (nothing of the
-// page compiled, optimised or cached), the page loaded, the scene loaded on 2 workers, one frame.
-// Fresh workers in the page already used (`firstMs` below) start faster: V8 keeps the module's
-// optimised code within the page's process.
-async function freshPageFrame(sceneJson, simd) {
-  const context = await browser.newContext();
-  try {
-    const p = await context.newPage();
-    p.on("pageerror", (e) => log(`bench page error: ${e.message}`));
-    await p.goto(benchUrl);
-    await p.waitForFunction(() => window.rayTreeBench?.ready === true);
-    const r = await p.evaluate((req) => window.rayTreeBench.run(req), { sceneJson, workers: 2, runs: 1, warmup: 0, simd });
-    if (r.build !== simd) throw new Error(`asked for the ${simd} build, the workers ran ${r.build}`);
-    return { ms: r.runs[0].ms, loadMs: r.loadMs };
-  } finally {
-    await context.close();
-  }
-}
 try {
   const page = await browser.newPage();
   page.on("pageerror", (e) => log(`bench page error: ${e.message}`));
@@ -214,7 +196,9 @@ try {
       }
       if (povray) add(s.id, "pov", fastest(Array.from({ length: FRAMES }, () => povRun(s)), (x) => x.ms));
       for (const simd of ["plain", "simd"]) {
-        add(s.id, `${simd}-fresh-page`, await freshPageFrame(texts[s.id], simd));
+        // The first frame after a page load (bench-util.mjs); `firstMs` below is fresh workers' in this page.
+        const fresh = await freshPageFrame(browser, benchUrl, texts[s.id], simd, (m) => log(`bench page error: ${m}`));
+        add(s.id, `${simd}-fresh-page`, fresh);
         for (const workers of [1, 2]) {
           const r = await page.evaluate((req) => window.rayTreeBench.run(req), {
             sceneJson: texts[s.id],

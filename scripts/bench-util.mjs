@@ -58,3 +58,26 @@ export function buildBench(run, root, distDir) {
   run("bash", [path.join(root, "scripts", "build-wasm.sh")]);
   run("npx", ["vite", "build", "--outDir", distDir, "--emptyOutDir"], { cwd: root });
 }
+
+/**
+ * The first frame after a page load as a student gets it: a new browser context of `browser`
+ * (nothing of the page compiled, optimised or cached), the bench page at `url` loaded, `sceneJson`
+ * loaded on 2 workers of the `simd` build, one frame. Fresh workers in a page that has rendered
+ * before start faster: V8 keeps the module's optimised code within the page's process.
+ * Returns the frame's and the scene load's ms.
+ */
+export async function freshPageFrame(browser, url, sceneJson, simd, onError) {
+  const context = await browser.newContext();
+  try {
+    const page = await context.newPage();
+    page.on("pageerror", (e) => onError(e.message));
+    await page.goto(url);
+    await page.waitForFunction(() => window.rayTreeBench?.ready === true);
+    const req = { sceneJson, workers: 2, runs: 1, warmup: 0, simd };
+    const r = await page.evaluate((q) => window.rayTreeBench.run(q), req);
+    if (r.build !== simd) throw new Error(`asked for the ${simd} build, the workers ran ${r.build}`);
+    return { ms: r.runs[0].ms, loadMs: r.loadMs };
+  } finally {
+    await context.close();
+  }
+}
