@@ -64,6 +64,7 @@ export function buildBench(run, root, distDir) {
  * (nothing of the page compiled, optimised or cached), the bench page at `url` loaded, `sceneJson`
  * loaded on 2 workers of the `simd` build, one frame. Fresh workers in a page that has rendered
  * before start faster: V8 keeps the module's optimised code within the page's process.
+ * Its page errors and console errors go to `onError`, as the calling bench treats its own page's.
  * Returns the frame's and the scene load's ms.
  */
 export async function freshPageFrame(browser, url, sceneJson, simd, onError) {
@@ -71,6 +72,7 @@ export async function freshPageFrame(browser, url, sceneJson, simd, onError) {
   try {
     const page = await context.newPage();
     page.on("pageerror", (e) => onError(e.message));
+    page.on("console", (m) => m.type() === "error" && onError(m.text()));
     await page.goto(url);
     await page.waitForFunction(() => window.rayTreeBench?.ready === true);
     const req = { sceneJson, workers: 2, runs: 1, warmup: 0, simd };
