@@ -17,7 +17,7 @@ import { existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { buildBench, cliArgs, freshPageFrame, loadAverage, logger, median, runner } from "./bench-util.mjs";
+import { buildBench, cliArgs, freshPageFrame, launchBenchBrowser, loadAverage, logger, median, runner } from "./bench-util.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const core = path.join(root, "wasm-core");
@@ -65,7 +65,7 @@ async function measure() {
     stdio: ["ignore", "pipe", "inherit"],
   });
   await new Promise((resolve) => server.stdout.once("data", resolve));
-  const browser = await chromium.launch({ executablePath: CHROMIUM, args: ["--no-sandbox", "--disable-gpu"] });
+  const browser = await launchBenchBrowser(chromium, CHROMIUM, ["--no-sandbox", "--disable-gpu"], server);
   let userAgent = "";
   const benchUrl = `http://127.0.0.1:${PORT}/lab/bench.html`;
   try {

@@ -25,6 +25,7 @@ import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 import { chromium } from "@playwright/test";
+import { launchBenchBrowser } from "./bench-util.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const args = process.argv.slice(2);
@@ -135,16 +136,18 @@ const server = spawn(process.execPath, [path.join(root, "e2e", "serve.mjs"), dis
 });
 await new Promise((r) => setTimeout(r, 800));
 const base = `http://127.0.0.1:${PORT}/lab/?lesson=optimizations&workers=2`;
-const browser = await chromium.launch({
-  executablePath: CHROMIUM,
-  args: [
+const browser = await launchBenchBrowser(
+  chromium,
+  CHROMIUM,
+  [
     "--no-sandbox",
     "--disable-gpu",
     "--disable-background-networking",
     "--no-first-run",
     ...(jsFlags ? [`--js-flags=${jsFlags}`] : []),
   ],
-});
+  server,
+);
 
 /** The page's figures of its last full frame. */
 const frame = (page) =>

@@ -26,7 +26,17 @@ import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 import { PNG } from "pngjs";
-import { buildBench, cliArgs, freshPageFrame, loadAverage, logger, median, runner, spread } from "./bench-util.mjs";
+import {
+  buildBench,
+  cliArgs,
+  freshPageFrame,
+  launchBenchBrowser,
+  loadAverage,
+  logger,
+  median,
+  runner,
+  spread,
+} from "./bench-util.mjs";
 import { bunnyScene } from "./bunny-scene.mjs";
 import { performanceReport } from "./bench-perf-report.mjs";
 
@@ -166,9 +176,10 @@ const server = spawn(process.execPath, [path.join(root, "e2e", "serve.mjs"), dis
   stdio: ["ignore", "pipe", "inherit"],
 });
 await new Promise((resolve) => server.stdout.once("data", resolve));
-const browser = await chromium.launch({
-  executablePath: CHROMIUM,
-  args: [
+const browser = await launchBenchBrowser(
+  chromium,
+  CHROMIUM,
+  [
     "--no-sandbox",
     "--disable-gpu",
     "--disable-background-networking",
@@ -176,7 +187,8 @@ const browser = await chromium.launch({
     "--disable-sync",
     "--no-first-run",
   ],
-});
+  server,
+);
 let userAgent = "";
 const benchUrl = `http://127.0.0.1:${PORT}/lab/bench.html`;
 try {

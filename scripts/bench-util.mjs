@@ -1,6 +1,8 @@
-// Helpers the Chromium benchmarks share (scripts/bench-perf.mjs, scripts/bench-lessons.mjs): the
-// command line, logging, running a build step, the load average and the statistics they quote.
+// Helpers the Chromium benchmarks share (scripts/bench-perf.mjs, scripts/bench-lessons.mjs, and
+// the browser's launch for scripts/bench-optimizations.mjs too): the command line, logging,
+// running a build step, launching Chromium, the load average and the statistics they quote.
 import { execFileSync } from "node:child_process";
+import { existsSync } from "node:fs";
 import os from "node:os";
 import path from "node:path";
 
@@ -57,6 +59,26 @@ export function buildBench(run, root, distDir) {
   run("cargo", ["build", "--release", "--bin", "raytree"], { cwd: path.join(root, "wasm-core") });
   run("bash", [path.join(root, "scripts", "build-wasm.sh")]);
   run("npx", ["vite", "build", "--outDir", distDir, "--emptyOutDir"], { cwd: root });
+}
+
+/**
+ * Launches Chromium at `executablePath` for a bench whose static server `server` (a child
+ * process) is already started. Checks first that the browser is there, so a machine without it
+ * gets the command that installs it; on any failure the server is stopped before the error
+ * propagates, so it does not keep the bench's port (the next run's `EADDRINUSE`).
+ */
+export async function launchBenchBrowser(chromium, executablePath, args, server) {
+  try {
+    if (!existsSync(executablePath)) {
+      throw new Error(
+        `Chromium is not at ${executablePath}: run \`bash scripts/setup.sh --browser\` (Debian's chromium) or set CHROMIUM_PATH`,
+      );
+    }
+    return await chromium.launch({ executablePath, args });
+  } catch (e) {
+    server.kill();
+    throw e;
+  }
 }
 
 /**
