@@ -5,7 +5,7 @@ import { execFileSync } from "node:child_process";
 import { mkdirSync, readFileSync } from "node:fs";
 import { PNG } from "pngjs";
 import { expect, test, waitRendered } from "./fixtures";
-import { differingPixels, ensureCli, repo } from "./helpers";
+import { differingPixels, ensureCli, expectLayerOverImage, repo } from "./helpers";
 
 /** Pixels of two CLI renders (--max-depth a and b) differing by more than one level in any channel. */
 function cliDifference(lesson: string, a: number, b: number): number {
@@ -102,5 +102,5 @@ test("embed mode shows the A/B difference", async ({ page }) => {
   await page.goto("./embed.html?lesson=reflection&max_depth=5&ab=max_depth:1");
   await waitRendered(page);
   await expect(page.getByTestId("ab-diff-count")).toHaveText(String(want), { timeout: 60_000 });
-  await expect(page.getByTestId("ab-image-diff")).toBeVisible();
+  await expectLayerOverImage(page, "ab-image-diff");
 });

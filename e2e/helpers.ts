@@ -177,3 +177,21 @@ export async function copyEmbedCode(page: Page): Promise<string> {
   await expect(box).toHaveValue(/^<iframe src="/);
   return box.inputValue();
 }
+
+/**
+ * In embed mode, the whole-image view's layer (`testId`) lies exactly over the image (within a
+ * pixel), and the image inside the frame: the stack centres and scales the image, and the layer
+ * and the ray overlay are placed over it (embed.ts `placeOverlay`).
+ */
+export async function expectLayerOverImage(page: Page, testId: string): Promise<void> {
+  const layer = page.getByTestId(testId);
+  await expect(layer).toBeVisible();
+  const image = await page.getByTestId("image").boundingBox();
+  const box = await layer.boundingBox();
+  const viewport = page.viewportSize();
+  if (!image || !box || !viewport) throw new Error("the image, the layer or the viewport has no box");
+  expect(image.x).toBeGreaterThanOrEqual(0);
+  expect(image.x + image.width).toBeLessThanOrEqual(viewport.width + 0.5);
+  for (const k of ["x", "y", "width", "height"] as const)
+    expect(Math.abs(box[k] - image[k])).toBeLessThanOrEqual(1);
+}

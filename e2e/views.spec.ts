@@ -5,7 +5,7 @@ import { execFileSync } from "node:child_process";
 import { mkdirSync, readFileSync } from "node:fs";
 import { PNG } from "pngjs";
 import { expect, test, waitRendered } from "./fixtures";
-import { ensureCli, repo } from "./helpers";
+import { ensureCli, expectLayerOverImage, repo } from "./helpers";
 
 const LESSON = "total-internal-reflection";
 const MAPS = ["rays", "depth", "nodes", "stop", "shadow", "selfhit"] as const;
@@ -135,7 +135,7 @@ test("embed mode shows a view with its legend", async ({ page }) => {
   const legend = page.getByTestId("view-legend");
   await expect(legend).toHaveAttribute("data-min", String(json.histogram.rays?.min));
   await expect(legend).toHaveAttribute("data-max", String(json.histogram.rays?.max));
-  await expect(page.getByTestId("view-layer")).toBeVisible();
+  await expectLayerOverImage(page, "view-layer");
   expect(page.url()).toContain("view=rays");
 });
 

@@ -99,13 +99,19 @@ const focus: RayFocus = { highlight: () => stepper.current(), pending: () => ste
 const errorText = (text: string): string[] => errorLines(text).errors;
 
 // ---------------------------------------------------------------------------------------------- overlay
+/**
+ * Lays the ray overlay, and the whole-image view's layer when one is shown (`view=`, `ab=`),
+ * exactly over the image, which the stack centres and scales to fit; returns the image's CSS size.
+ */
 function placeOverlay(): { w: number; h: number } {
   const r = imageCanvas.getBoundingClientRect();
   const sr = stack.getBoundingClientRect();
-  overlay.style.left = `${r.left - sr.left}px`;
-  overlay.style.top = `${r.top - sr.top}px`;
-  overlay.style.width = `${r.width}px`;
-  overlay.style.height = `${r.height}px`;
+  for (const c of [overlay, ...stack.querySelectorAll<HTMLCanvasElement>("canvas.view-layer")]) {
+    c.style.left = `${r.left - sr.left}px`;
+    c.style.top = `${r.top - sr.top}px`;
+    c.style.width = `${r.width}px`;
+    c.style.height = `${r.height}px`;
+  }
   const dpr = window.devicePixelRatio || 1;
   const w = Math.max(1, Math.round(r.width * dpr));
   const h = Math.max(1, Math.round(r.height * dpr));
@@ -258,6 +264,7 @@ async function start(): Promise<void> {
         showEmbedAb(pool, run, b, abText(ab), stack, overlay).catch((e: Error) =>
           showError(errorText(e.message)),
         );
+        placeOverlay();
       })
       .catch((e: Error) =>
         showError([`B (${abText(ab)}) could not be loaded: ${errorText(e.message).join("; ")}`]),
@@ -270,6 +277,8 @@ async function start(): Promise<void> {
   } else if (views.view !== "colour") {
     showEmbedView(pool, run, views.view, stack, overlay).catch((e: Error) => showError(errorText(e.message)));
   }
+  // The view's layer is in the stack now (the calls above add it before their first await).
+  placeOverlay();
 }
 
 /**
