@@ -440,6 +440,71 @@ test("presenter mode: toggle and presenter=1, one key advances the stepper", asy
   expect(page.url()).not.toContain("presenter=");
 });
 
+test("presenter mode: a clicker steps whatever was clicked last; B blacks out; Esc keeps the step", async ({
+  page,
+}) => {
+  const l = lessonJson("reflection");
+  await page.goto("./?lesson=reflection&presenter=1");
+  await waitTree(page, l.pixel);
+  const stepper = page.getByTestId("stepper");
+  const tree = page.getByTestId("ray-tree");
+  await page.keyboard.press("PageDown");
+  await expect(stepper).toHaveAttribute("data-step", "0");
+  // A clicked stepper button: the arrows still step, and Space steps rather than pressing it.
+  await page.getByTestId("step-next").click();
+  await expect(stepper).toHaveAttribute("data-step", "1");
+  await page.keyboard.press("ArrowRight");
+  await expect(stepper).toHaveAttribute("data-step", "2");
+  await page.keyboard.press("Space");
+  await expect(stepper).toHaveAttribute("data-step", "3");
+  // The clicked presenter toggle: Space steps, presenter mode stays on.
+  await page.getByTestId("presenter-panels").click();
+  await page.getByTestId("presenter-panels").click();
+  await page.keyboard.press("Space");
+  await expect(stepper).toHaveAttribute("data-step", "4");
+  await expect(page.locator("body")).toHaveClass(/presenter/);
+  // Focus as a click gives it (a pointer down, then the focus), without a click's own action.
+  const clickFocus = (selector: string) =>
+    page.evaluate((sel) => {
+      (document.activeElement as HTMLElement | null)?.blur();
+      document.dispatchEvent(new PointerEvent("pointerdown"));
+      document.querySelector<HTMLElement>(sel)?.focus();
+    }, selector);
+  // The clicked lesson list: Page Down steps, the lesson stays.
+  await clickFocus("#lesson-select");
+  await page.keyboard.press("PageDown");
+  await expect(stepper).toHaveAttribute("data-step", "5");
+  await page.keyboard.press("ArrowDown");
+  await expect(stepper).toHaveAttribute("data-step", "6");
+  expect(new URL(page.url()).searchParams.get("lesson")).toBe("reflection");
+  await expect(page.getByTestId("lesson-title")).toContainText(l.title);
+  // A clicked image: the arrows step, the pixel stays.
+  const pixel = await tree.getAttribute("data-pixel");
+  await clickFocus("#image-stack");
+  await page.keyboard.press("ArrowLeft");
+  await expect(stepper).toHaveAttribute("data-step", "5");
+  expect(await tree.getAttribute("data-pixel")).toBe(pixel);
+  // B (a clicker's blank button) blacks the screen out; the next key only brings it back.
+  await page.keyboard.press("b");
+  await expect(page.getByTestId("presenter-blank")).toBeVisible();
+  await page.keyboard.press("PageDown");
+  await expect(page.getByTestId("presenter-blank")).toHaveCount(0);
+  await expect(stepper).toHaveAttribute("data-step", "5");
+  await page.keyboard.press(".");
+  await expect(page.getByTestId("presenter-blank")).toBeVisible();
+  await page.mouse.click(5, 5);
+  await expect(page.getByTestId("presenter-blank")).toHaveCount(0);
+  // Esc (a clicker's start/stop) keeps the step.
+  await page.keyboard.press("Escape");
+  await expect(stepper).toHaveAttribute("data-step", "5");
+  // Reached with the keyboard, the image keeps its arrows: they move the pixel.
+  await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+  await page.keyboard.press("Shift");
+  await page.locator("#image-stack").focus();
+  await page.keyboard.press("ArrowRight");
+  await expect(tree).not.toHaveAttribute("data-pixel", pixel ?? "");
+});
+
 test("export PNG: the image with its overlay", async ({ page }) => {
   const l = lessonJson("transmission");
   await page.goto("./?lesson=transmission");

@@ -2,11 +2,17 @@
 // large as fits (at least 60 % of the height) beside the stepper's formula, numbers and call stack
 // in large type (layout.css), thicker rays (overlay.ts reads body.presenter), high contrast, the
 // render dimmed while a tree is shown. The ray tree and the inspection view are one key away (T, or
-// the "Tree & view" button) in a drawer over the stepper's column. A clicker's keys step: Page Down,
-// → / ↓ or Space advance the stepper, Page Up and ← / ↑ go back (the arrows and Space only when no
-// control that uses them has the focus: on the image the arrows move the selected pixel). Toggle
-// the mode with the button or P.
-
+// the "Tree & view" button) in a drawer over the stepper's column. Toggle the mode with the button
+// or P.
+//
+// A clicker's keys step, whatever was clicked last: Page Down, → / ↓ or Space advance the stepper,
+// Page Up and ← / ↑ go back. The presenter's keys are read before the page's other handlers
+// (`handleKey` is a capture-phase listener), so a clicked image, tree row, button or lesson list
+// does not take them. Only a control reached with the keyboard (Tab) keeps the keys it uses: the
+// arrows on the image (they move the pixel), the tree (its rows), the inspection view (it orbits), a
+// list; Space on a button. Text fields and the code editor keep every key. B and "." (a clicker's
+// blank-screen button, as in slide software) black the screen out; any key or a click brings it
+// back. Esc (a clicker's start/stop button) closes the drawer, and otherwise keeps the step.
 export interface PresenterOptions {
   button: HTMLButtonElement | null;
   /** Shows or hides the tree panel and the inspection view in presenter mode (T). */
@@ -19,12 +25,56 @@ export interface PresenterOptions {
   onLayout?(): void;
 }
 
+/** Where the keyboard types text: every key is its own there. */
+const TYPING =
+  "textarea, [contenteditable=true], .cm-editor, select[multiple], input:not([type=checkbox], [type=radio], [type=range], [type=button], [type=submit], [type=reset], [type=color], [type=file])";
+/** Controls that use the arrow keys. */
+const ARROW_CONTROLS = "[role=tree], [role=application], [role=separator], select, input";
+/** Controls that Space presses or toggles. */
+const SPACE_CONTROLS = "button, a, summary, select, input, [role=treeitem]";
+
 export class Presenter {
   private on = false;
   private panels = false;
+  private blank: HTMLElement | null = null;
+  /** The focused element got its focus from a pointer (a click or a tap), not from the keyboard. */
+  private pointerFocus = false;
+  private pointerDown = false;
   private readonly o: PresenterOptions;
   constructor(o: PresenterOptions) {
     this.o = o;
+    // Which way the focus came (a clicked control leaves the clicker's keys to the presenter).
+    document.addEventListener(
+      "pointerdown",
+      () => {
+        this.pointerDown = true;
+      },
+      true,
+    );
+    document.addEventListener(
+      "keydown",
+      () => {
+        this.pointerDown = false;
+      },
+      true,
+    );
+    document.addEventListener(
+      "focusin",
+      () => {
+        this.pointerFocus = this.pointerDown;
+      },
+      true,
+    );
+    document.addEventListener(
+      "pointerdown",
+      (ev) => {
+        if (this.blank) {
+          ev.preventDefault();
+          this.setBlank(false);
+        }
+      },
+      true,
+    );
     o.button?.addEventListener("click", () => this.set(!this.on));
     o.panelsButton?.addEventListener("click", () => this.setPanels(!this.panels));
     // the one-screen layout needs the header's height (it wraps differently with each lesson title)
@@ -42,8 +92,13 @@ export class Presenter {
   get panelsShown(): boolean {
     return this.on && this.panels;
   }
+  /** Whether the screen is blacked out (B or ".", presenter mode only). */
+  get blanked(): boolean {
+    return this.blank !== null;
+  }
   set(on: boolean, notify = true): void {
     this.on = on;
+    if (!on) this.setBlank(false);
     document.body.classList.toggle("presenter", on);
     this.o.button?.setAttribute("aria-pressed", String(on));
     if (this.o.panelsButton) this.o.panelsButton.hidden = !on;
@@ -57,30 +112,68 @@ export class Presenter {
     this.o.panelsButton?.setAttribute("aria-pressed", String(this.on && shown));
     if (layout) this.o.onLayout?.();
   }
-  /** Presenter keys; returns whether the key was handled. */
+  /** Blacks the screen out, or brings it back. */
+  setBlank(on: boolean): void {
+    if (on === this.blanked) return;
+    if (on) {
+      const b = document.createElement("div");
+      b.className = "presenter-blank";
+      b.dataset.testid = "presenter-blank";
+      b.title = "The screen is blacked out (B or .): press any key or click to bring it back";
+      document.body.append(b);
+      this.blank = b;
+    } else {
+      this.blank?.remove();
+      this.blank = null;
+    }
+  }
+  /**
+   * Presenter keys, for a capture-phase keydown listener on the document (before the focused
+   * control's own handlers): returns whether the key was handled, and then the caller stops it.
+   */
   handleKey(ev: KeyboardEvent): boolean {
     if (ev.ctrlKey || ev.metaKey || ev.altKey) return false;
-    const t = ev.target as HTMLElement | null;
-    if (t?.closest("input, textarea, select, [contenteditable=true], .cm-editor")) return false;
+    const t = ev.target instanceof Element ? ev.target : null;
+    if (t?.closest(TYPING)) return false;
+    if (this.blank) {
+      // Any key brings the screen back, and does only that (as in slide software).
+      if (["Shift", "Control", "Alt", "Meta"].includes(ev.key)) return false;
+      this.setBlank(false);
+      return true;
+    }
     if (ev.key === "p" || ev.key === "P") {
       this.set(!this.on);
       return true;
     }
     if (!this.on) return false;
-    if (ev.key === "t" || ev.key === "T") {
-      this.setPanels(!this.panels);
-      return true;
+    switch (ev.key) {
+      case "t":
+      case "T":
+        this.setPanels(!this.panels);
+        return true;
+      case "b":
+      case "B":
+      case ".":
+        this.setBlank(true);
+        return true;
+      case "Escape":
+        // A dialog's Esc closes the dialog.
+        if (t?.closest("dialog, [role=dialog]")) return false;
+        if (this.panels) this.setPanels(false);
+        return true;
     }
-    const onControl = !!t?.closest("button, a, summary, [role=tree], [role=application]");
-    // Some clickers send the arrow keys: → and ↓ advance, ← and ↑ go back, unless a control that
-    // uses them has the focus (the image moves its pixel, the tree its row, the view orbits).
-    const arrowNext = !onControl && (ev.key === "ArrowRight" || ev.key === "ArrowDown");
-    const arrowBack = !onControl && (ev.key === "ArrowLeft" || ev.key === "ArrowUp");
-    if (ev.key === "PageDown" || arrowNext || (ev.key === " " && !onControl)) {
+    // A control reached with the keyboard keeps the keys it uses; one clicked or tapped does not.
+    const keeps = (controls: string) => !this.pointerFocus && !!t?.closest(controls);
+    const arrows = !keeps(ARROW_CONTROLS);
+    if (ev.key === "PageDown" || (arrows && (ev.key === "ArrowRight" || ev.key === "ArrowDown"))) {
       this.o.advance();
       return true;
     }
-    if (ev.key === "PageUp" || arrowBack) {
+    if (ev.key === " " && !keeps(SPACE_CONTROLS) && !keeps(ARROW_CONTROLS)) {
+      this.o.advance();
+      return true;
+    }
+    if (ev.key === "PageUp" || (arrows && (ev.key === "ArrowLeft" || ev.key === "ArrowUp"))) {
       this.o.back();
       return true;
     }

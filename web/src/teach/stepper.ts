@@ -47,6 +47,10 @@ export const PAGE_KEYS: readonly [string[], string][] = [
   [["D"], "draw rays down to the next tree depth (Shift+D: the previous)"],
   [["P"], "presenter mode on / off"],
   [["T"], "presenter mode: show / hide the ray tree and the inspection view"],
+  [
+    ["B", "."],
+    "presenter mode: black the screen out, as a clicker's blank button does (any key or a click brings it back; step back with , or PgUp)",
+  ],
 ];
 
 type Action = "next" | "back" | "over" | "out" | "end" | "restart" | "stop";
@@ -173,7 +177,7 @@ export class Stepper {
       const dt2 = el("dt");
       dt2.innerHTML = "<kbd>Space</kbd> <kbd>PgDn</kbd> <kbd>→</kbd>";
       const dd2 = el("dd");
-      dd2.textContent = "presenter mode: advance (PgUp, ←: back)";
+      dd2.textContent = "presenter mode: advance, whatever was clicked last (PgUp, ←: back)";
       dl.append(dt, dd, dt2, dd2);
       // the page's other keys (the overlays and presenter mode), listed here so there is one help
       for (const [keys, what] of PAGE_KEYS) {

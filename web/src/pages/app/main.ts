@@ -276,14 +276,20 @@ if (layoutGrid)
     })(),
     onChange: () => image.refit(),
   });
+// The presenter's keys first, before the focused control's own (a clicker steps whatever was
+// clicked last; teach/presenter.ts).
+document.addEventListener(
+  "keydown",
+  (ev) => {
+    if (presenter.handleKey(ev)) {
+      ev.preventDefault();
+      ev.stopPropagation();
+    }
+  },
+  true,
+);
 document.addEventListener("keydown", (ev) => {
-  if (
-    presenter.handleKey(ev) ||
-    overlaySwitch.handleKey(ev) ||
-    rayFilter.handleKey(ev) ||
-    stepper.handleKey(ev)
-  )
-    ev.preventDefault();
+  if (overlaySwitch.handleKey(ev) || rayFilter.handleKey(ev) || stepper.handleKey(ev)) ev.preventDefault();
 });
 
 // The labs: the epsilon lab in the settings panel (next to the offset and epsilon it drives), the
