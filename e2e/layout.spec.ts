@@ -82,6 +82,44 @@ for (const [w, h] of [
   });
 }
 
+test("presenter mode at 1280×720: every step's formula fits its box, and each step shows its innermost frame", async ({
+  page,
+}) => {
+  // A clicker cannot scroll: a formula cut at the box's edge, or a call stack below the fold, is lost.
+  await page.setViewportSize({ width: 1280, height: 720 });
+  for (const id of ["classroom", "total-internal-reflection"]) {
+    await page.goto(`./?lesson=${id}&presenter=1`);
+    await waitTree(page, lessonPixel(id));
+    await page.locator("body").click({ position: { x: 2, y: 2 } });
+    const steps = Number(await page.getByTestId("stepper").getAttribute("data-steps"));
+    expect(steps).toBeGreaterThan(50);
+    const bad: string[] = [];
+    for (let k = 0; k < steps; k++) {
+      await page.keyboard.press("PageDown");
+      await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", String(k));
+      const r = await page.evaluate(() => {
+        const f = document.querySelector(".step-formula") as HTMLElement;
+        const panel = (document.querySelector("#stepper-panel") as HTMLElement).getBoundingClientRect();
+        const frame = document.querySelector("[data-testid=stack-frame]")?.getBoundingClientRect();
+        const title = (
+          document.querySelector("[data-testid=step-title]") as HTMLElement
+        ).getBoundingClientRect();
+        return {
+          over: f.scrollWidth - f.clientWidth,
+          size: Number.parseFloat(getComputedStyle(f).fontSize),
+          frameShown: !frame || frame.bottom <= panel.bottom + 1 || title.top <= panel.top + 1,
+          titleShown: title.top >= panel.top - 1,
+        };
+      });
+      if (r.over > 1) bad.push(`${id} step ${k}: the formula is ${r.over} px too wide`);
+      if (r.size < 20) bad.push(`${id} step ${k}: the formula's type is ${r.size} px`);
+      if (!r.frameShown) bad.push(`${id} step ${k}: the innermost frame is below the fold`);
+      if (!r.titleShown) bad.push(`${id} step ${k}: the step's title scrolled away`);
+    }
+    expect(bad).toEqual([]);
+  }
+});
+
 test("desktop: the image grows with the window and the columns resize", async ({ page }) => {
   const id = "classroom";
   await page.setViewportSize({ width: 1440, height: 1000 });

@@ -4,6 +4,7 @@
 
 import katex from "katex";
 import { el } from "../lib/dom";
+import { fitWidth } from "../lib/fitWidth";
 import "katex/dist/katex.min.css";
 import "./teach.css";
 import type { RayTree } from "../core/types";
@@ -65,10 +66,26 @@ const LABELS: Record<Action, string> = {
   stop: "✕ Stop",
 };
 
+/**
+ * `tex` with places a line may break added (`\allowbreak`), so a step's formula wraps to the
+ * stepper's column instead of running out of it (a projector at 1280×720 gives it ≈ 450 px of
+ * 30 px type): after each `\quad` gap, after a vector's commas, and after the commas of a
+ * `\text{…}` (KaTeX breaks only between top-level atoms, so a text is split in two there).
+ */
+export function breakable(tex: string): string {
+  return tex
+    .replace(
+      /\\text\{([^{}]*)\}/g,
+      (_, body: string) => `\\text{${body.replace(/, /g, ",}\\allowbreak\\text{ ")}}`,
+    )
+    .replace(/\\quad(?![a-zA-Z])\s*/g, "\\quad\\allowbreak ")
+    .replace(/,\\ /g, ",\\allowbreak\\ ");
+}
+
 export function renderTex(target: HTMLElement, tex: string, display = true): void {
   try {
     // Inline mode (with \displaystyle) so a long formula wraps at its relations and \quad gaps.
-    const src = display ? `\\displaystyle ${tex.replace(/\\quad /g, "\\quad\\allowbreak ")}` : tex;
+    const src = display ? `\\displaystyle ${breakable(tex)}` : tex;
     katex.render(src, target, { displayMode: false, throwOnError: false, output: "htmlAndMathml" });
   } catch {
     target.textContent = tex;
@@ -385,6 +402,7 @@ export class Stepper {
     );
     renderTex(this.formulaEl, s.tex);
     this.formulaEl.dataset.tex = s.tex;
+    fitWidth(this.formulaEl);
     this.stackEl.replaceChildren();
     const frames = [...s.frames].reverse();
     if (frames.length === 0) {
@@ -406,6 +424,24 @@ export class Stepper {
       this.stackEl.append(li);
     }
     this.markLine(s.line);
+    this.revealStack();
+  }
+
+  /**
+   * On a projector (presenter mode) the stepper's column scrolls, and a clicker cannot scroll it:
+   * each step brings the innermost call-stack frame into view, as far as the step's title stays
+   * on screen.
+   */
+  private revealStack(): void {
+    if (!document.body.classList.contains("presenter")) return;
+    const panel = this.root.closest<HTMLElement>(".stepper-panel");
+    const frame = this.stackEl.firstElementChild;
+    if (!panel || !frame || panel.scrollHeight <= panel.clientHeight) return;
+    const box = panel.getBoundingClientRect();
+    const below = frame.getBoundingClientRect().bottom - box.bottom;
+    const room = this.titleEl.getBoundingClientRect().top - box.top;
+    if (room < 0) panel.scrollTop += room;
+    else if (below > 0) panel.scrollTop += Math.min(below + 8, room);
   }
 
   private markLine(line: number | null): void {
