@@ -497,6 +497,20 @@ test("presenter mode: a clicker steps whatever was clicked last; B blacks out; E
   // Esc (a clicker's start/stop) keeps the step.
   await page.keyboard.press("Escape");
   await expect(stepper).toHaveAttribute("data-step", "5");
+  // Copy embed code: its box floats over the one screen, the clicker still steps, Esc closes it.
+  const layoutBottom = async () =>
+    page.locator("main.layout").evaluate((m) => m.getBoundingClientRect().bottom);
+  const bottom = await layoutBottom();
+  await copyEmbedCode(page);
+  await expect(page.getByTestId("embed-code")).toBeFocused();
+  expect(await layoutBottom()).toBeCloseTo(bottom, 0);
+  await page.keyboard.press("PageDown");
+  await expect(stepper).toHaveAttribute("data-step", "6");
+  await page.getByTestId("embed-code").focus();
+  await page.keyboard.press("Escape");
+  await expect(page.getByTestId("embed-box")).toBeHidden();
+  await expect(page.getByTestId("copy-embed")).toBeFocused();
+  await expect(stepper).toHaveAttribute("data-step", "6");
   // Reached with the keyboard, the image keeps its arrows: they move the pixel.
   await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
   await page.keyboard.press("Shift");

@@ -21,6 +21,8 @@ export interface ShareElements {
   copyEmbed: HTMLButtonElement | null;
   embedBox: HTMLElement | null;
   embedCode: HTMLTextAreaElement | null;
+  /** Closes the embed box (so does Esc in it), and the focus goes back to `copyEmbed`. */
+  embedClose: HTMLButtonElement | null;
   exportPng: HTMLButtonElement | null;
   image: HTMLCanvasElement;
   overlay: HTMLCanvasElement;
@@ -102,6 +104,18 @@ export class SharePanel {
       void downloadPng(compositeCanvas(e.image, e.overlay), exportFileName(v.lesson, v.pixel, v.step));
     });
     const btn = e.copyEmbed;
+    const closeEmbed = () => {
+      if (!e.embedBox || e.embedBox.hidden) return;
+      e.embedBox.hidden = true;
+      btn?.focus();
+    };
+    e.embedClose?.addEventListener("click", closeEmbed);
+    e.embedBox?.addEventListener("keydown", (ev) => {
+      if (ev.key === "Escape") {
+        ev.preventDefault();
+        closeEmbed();
+      }
+    });
     btn?.addEventListener("click", async () => {
       const info = this.app.info;
       const data = await this.sceneData();

@@ -25,9 +25,10 @@ export interface PresenterOptions {
   onLayout?(): void;
 }
 
-/** Where the keyboard types text: every key is its own there. */
+/** Where the keyboard types text: every key is its own there. A read-only field (the embed
+ * code, the copied link) is not typed in: the clicker's keys step there too. */
 const TYPING =
-  "textarea, [contenteditable=true], .cm-editor, select[multiple], input:not([type=checkbox], [type=radio], [type=range], [type=button], [type=submit], [type=reset], [type=color], [type=file])";
+  "textarea:not([readonly]), [contenteditable=true], .cm-editor, select[multiple], input:not([readonly], [type=checkbox], [type=radio], [type=range], [type=button], [type=submit], [type=reset], [type=color], [type=file])";
 /** Controls that use the arrow keys. */
 const ARROW_CONTROLS = "[role=tree], [role=application], [role=separator], select, input";
 /** Controls that Space presses or toggles. */
@@ -157,8 +158,8 @@ export class Presenter {
         this.setBlank(true);
         return true;
       case "Escape":
-        // A dialog's Esc closes the dialog.
-        if (t?.closest("dialog, [role=dialog]")) return false;
+        // A dialog's Esc closes the dialog, and so does a box's that closes with it.
+        if (t?.closest("dialog, [role=dialog], [data-closes-on-escape]")) return false;
         if (this.panels) this.setPanels(false);
         return true;
     }

@@ -194,6 +194,7 @@ new SharePanel(
     copyEmbed: document.getElementById("copy-embed") as HTMLButtonElement | null,
     embedBox: document.getElementById("embed-box"),
     embedCode: document.getElementById("embed-code") as HTMLTextAreaElement | null,
+    embedClose: document.getElementById("embed-close") as HTMLButtonElement | null,
     exportPng: document.getElementById("export-png") as HTMLButtonElement | null,
     image: imageCanvas,
     overlay,
