@@ -519,6 +519,19 @@ test("presenter mode: a clicker steps whatever was clicked last; B blacks out; E
   await expect(tree).not.toHaveAttribute("data-pixel", pixel ?? "");
 });
 
+test("presenter mode stays on, in the URL too, when the lesson changes", async ({ page }) => {
+  await page.goto("./?lesson=reflection&presenter=1");
+  await waitTree(page, lessonJson("reflection").pixel);
+  await page.getByTestId("lesson-next").click();
+  const next = index.order[index.order.indexOf("reflection") + 1] ?? "";
+  await waitTree(page, lessonJson(next).pixel);
+  await expect(page.locator("body")).toHaveClass(/presenter/);
+  expect(new URL(page.url()).searchParams.get("presenter")).toBe("1");
+  await page.reload();
+  await waitTree(page, lessonJson(next).pixel);
+  await expect(page.locator("body")).toHaveClass(/presenter/);
+});
+
 test("export PNG: the image with its overlay", async ({ page }) => {
   const l = lessonJson("transmission");
   await page.goto("./?lesson=transmission");

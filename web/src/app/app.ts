@@ -379,8 +379,10 @@ export class App implements InspectHost, TeachHost, ViewsHost {
     this.store.update({ highlight: id, highlightFromView: fromView });
   }
 
-  /** A clean view of another lesson (keeps only the worker count, a measurement setting). */
+  /** A clean view of another lesson. It keeps only the room's settings: the worker count (a
+   * measurement setting) and presenter mode, so a link or a reload after a change of lesson on
+   * the projector stays in presenter mode. */
   freshView(lesson: string | null): UrlState {
-    return { ...emptyState(), lesson, workers: this.view.workers };
+    return { ...emptyState(), lesson, workers: this.view.workers, presenter: this.view.presenter };
   }
 }
