@@ -187,6 +187,13 @@ for (const [name, w, h] of [
         await expect(page.locator("#image-stack [data-testid=view-select]")).toHaveCount(0);
         const sw = await box(page, "[data-testid=view-select]");
         expect(sw.y + sw.height, `${id}: the view switch ends above the image`).toBeLessThanOrEqual(img.y);
+        // on a phone, the image and the Step button fit on one screen (scrolled to the image's top)
+        const step = await box(page, "[data-testid=step-next]");
+        if (name === "phone")
+          expect(step.y + step.height - img.y, `${id}: from the image's top to Step`).toBeLessThanOrEqual(h);
+        // an A/B panel with nothing compared says no result
+        await expect(page.getByTestId("ab-panel")).toHaveAttribute("data-state", "idle");
+        await expect(page.locator(".ab-count")).toBeHidden();
       }
       // a tap on the image picks the pixel under the finger
       await page.locator("#image").scrollIntoViewIfNeeded();
