@@ -532,6 +532,35 @@ test("presenter mode stays on, in the URL too, when the lesson changes", async (
   await expect(page.locator("body")).toHaveClass(/presenter/);
 });
 
+test("embed: a link's ignored parameters are named, and a clicker's arrows step", async ({ page }) => {
+  await page.goto("./embed.html?lesson=reflection&pixel=abc&max_depth=-1&step=0");
+  await waitRendered(page);
+  const errors = page.getByTestId("scene-errors");
+  await expect(errors).toContainText("Ignored in the link:");
+  await expect(errors).toContainText("pixel=abc");
+  await expect(errors).toContainText("max_depth=-1");
+  // the message is not under the "Open in Ray Tree Lab" link
+  const e = await errors.boundingBox();
+  const link = await page.locator("#open-full").boundingBox();
+  if (!e || !link) throw new Error("no box");
+  expect(e.y).toBeGreaterThanOrEqual(link.y + link.height - 1);
+  await page.goto("./embed.html?lesson=reflection&pixel=9999,9999");
+  await waitRendered(page);
+  await expect(errors).toContainText("pixel=9999,9999: outside the");
+  // the lesson's own pixel, stepped with the arrow keys
+  await page.goto("./embed.html?lesson=reflection&step=0");
+  await waitRendered(page);
+  const stepper = page.getByTestId("stepper");
+  await expect(stepper).toHaveAttribute("data-step", "0");
+  await expect(errors).toBeHidden();
+  await page.keyboard.press("ArrowRight");
+  await expect(stepper).toHaveAttribute("data-step", "1");
+  await page.keyboard.press("ArrowDown");
+  await expect(stepper).toHaveAttribute("data-step", "2");
+  await page.keyboard.press("ArrowLeft");
+  await expect(stepper).toHaveAttribute("data-step", "1");
+});
+
 test("export PNG: the image with its overlay", async ({ page }) => {
   const l = lessonJson("transmission");
   await page.goto("./?lesson=transmission");

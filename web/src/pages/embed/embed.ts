@@ -50,7 +50,11 @@ if (packUrl)
       }),
   });
 const parsed = parseState(location.search);
-const views = parseViewsState(location.search).state;
+const parsedViews = parseViewsState(location.search);
+const views = parsedViews.state;
+/** What of the link was ignored, said once the scene is in (the instructor who made the link sees it). */
+const linkProblems = [...parsed.problems, ...parsedViews.problems];
+const showLinkProblems = () => showError([`Ignored in the link: ${linkProblems.join("; ")}`]);
 const lesson =
   catalog.lessons.find((l) => l.id === parsed.state.lesson) ??
   catalog.lessons.find((l) => l.id === catalog.defaultId) ??
@@ -191,11 +195,18 @@ document.addEventListener("keydown", (ev) => {
     ev.preventDefault();
     return;
   }
-  // a clicker's Page Down / Space advances, Page Up goes back
-  if (ev.key === "PageDown" || (ev.key === " " && !(ev.target as HTMLElement).closest("button"))) {
+  // A clicker's Page Down, Space or → / ↓ advances; Page Up or ← / ↑ goes back (as in the app's
+  // presenter mode: nothing in the embed uses the arrows).
+  const k = ev.key;
+  if (
+    k === "PageDown" ||
+    k === "ArrowRight" ||
+    k === "ArrowDown" ||
+    (k === " " && !(ev.target as HTMLElement).closest("button, a"))
+  ) {
     stepper.act("next");
     ev.preventDefault();
-  } else if (ev.key === "PageUp") {
+  } else if (k === "PageUp" || k === "ArrowLeft" || k === "ArrowUp") {
     stepper.act("back");
     ev.preventDefault();
   }
@@ -209,10 +220,12 @@ async function start(): Promise<void> {
     showError(["There are no lessons in this build."]);
     return;
   }
-  if (parsed.state.lesson !== null && parsed.state.lesson !== lesson.id)
-    showError([
+  if (parsed.state.lesson !== null && parsed.state.lesson !== lesson.id) {
+    linkProblems.unshift(
       `lesson=${parsed.state.lesson}: no such lesson${catalog.pack?.error ? ` (the lesson pack: ${catalog.pack.error})` : ""}; showing ${lesson.id}`,
-    ]);
+    );
+    showLinkProblems();
+  }
   document.title = `${lesson.title} — Ray Tree Lab`;
   // The link's scene (validated by the core as it loads, like any scene) or the lesson's.
   const incoming = await incomingScene(location.hash, state.scene, location.href);
@@ -234,7 +247,11 @@ async function start(): Promise<void> {
   const cam = info.camera;
   imageCanvas.width = cam.width;
   imageCanvas.height = cam.height;
-  if (state.pixel && (state.pixel[0] >= cam.width || state.pixel[1] >= cam.height)) state.pixel = null;
+  if (state.pixel && (state.pixel[0] >= cam.width || state.pixel[1] >= cam.height)) {
+    linkProblems.push(`pixel=${state.pixel.join(",")}: outside the ${cam.width}×${cam.height} image`);
+    state.pixel = null;
+  }
+  if (linkProblems.length) showLinkProblems();
   renderFrame(
     pool,
     ctx,
