@@ -195,6 +195,11 @@ for (const [name, w, h] of [
         await expect(page.getByTestId("ab-panel")).toHaveAttribute("data-state", "idle");
         await expect(page.locator(".ab-count")).toBeHidden();
       }
+      // a presenter=1 link opened here keeps the page's width (presenter mode's one screen is a projector's)
+      await page.goto("./?lesson=classroom&presenter=1");
+      await waitTree(page, lessonPixel("classroom"));
+      const sp = await noSidewaysScroll(page);
+      expect(sp.scroll, "presenter=1: the page's width").toBeLessThanOrEqual(sp.inner);
       // a tap on the image picks the pixel under the finger
       await page.locator("#image").scrollIntoViewIfNeeded();
       const img = await box(page, "#image");
