@@ -195,6 +195,9 @@ for (const [name, w, h] of [
         await expect(page.getByTestId("ab-panel")).toHaveAttribute("data-state", "idle");
         await expect(page.locator(".ab-count")).toBeHidden();
       }
+      // a finger's tap targets: the tree's expand arrows at least 32 px
+      const twisty = await box(page, "#tree-panel .twisty:not([hidden])");
+      expect(Math.min(twisty.width, twisty.height), "the tree's expand arrow").toBeGreaterThanOrEqual(32);
       // a presenter=1 link opened here keeps the page's width (presenter mode's one screen is a projector's)
       await page.goto("./?lesson=classroom&presenter=1");
       await waitTree(page, lessonPixel("classroom"));
