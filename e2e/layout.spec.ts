@@ -67,8 +67,11 @@ for (const [w, h] of [
       await expect(page.getByTestId("presenter-panels")).toHaveAttribute("aria-pressed", "true");
       const tree = await box(page, "#tree-panel");
       expect(tree.y + tree.height).toBeLessThanOrEqual(h + 0.5);
+      // the stepper's column under the drawer takes no focus (Tab would land on hidden controls)
+      expect(await page.locator("#stepper-panel").evaluate((e) => (e as HTMLElement).inert)).toBe(true);
       await page.keyboard.press("t");
       await expect(page.locator("#tree-panel")).toBeHidden();
+      expect(await page.locator("#stepper-panel").evaluate((e) => (e as HTMLElement).inert)).toBe(false);
       // Page Up (a clicker's back) still steps, and so do the arrows some clickers send
       await page.keyboard.press("PageUp");
       await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "0");

@@ -23,6 +23,9 @@ export interface PresenterOptions {
   back(): void;
   /** The page's layout changed (mode or drawer): the image is sized and drawn again. */
   onLayout?(): void;
+  /** What the drawer covers (the stepper's column): inert while it is open, so Tab does not land
+   * on controls hidden under it; the clicker's keys still step. */
+  covered?: HTMLElement | null;
 }
 
 /** Where the keyboard types text: every key is its own there. A read-only field (the embed
@@ -110,6 +113,7 @@ export class Presenter {
   setPanels(shown: boolean, layout = true): void {
     this.panels = shown;
     document.body.classList.toggle("presenter-panels", this.on && shown);
+    if (this.o.covered) this.o.covered.inert = this.on && shown;
     this.o.panelsButton?.setAttribute("aria-pressed", String(this.on && shown));
     if (layout) this.o.onLayout?.();
   }

@@ -252,6 +252,7 @@ const presenter = new Presenter({
   advance: () => stepper.act("next"),
   back: () => stepper.act("back"),
   panelsButton: document.getElementById("presenter-panels") as HTMLButtonElement | null,
+  covered: document.getElementById("stepper-panel"),
   onLayout: () => {
     image.refit();
     drawOverlays();
