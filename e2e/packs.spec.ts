@@ -29,6 +29,7 @@ function packServer(): Server {
     "/no-cors/": join(repo, "examples", "lesson-pack"),
     "/hostile/": join(repo, "e2e", "packs", "hostile"),
     "/huge/": join(repo, "examples", "lesson-pack"),
+    "/slow/": join(repo, "examples", "lesson-pack"),
   };
   return createServer((req, res) => {
     const path = new URL(req.url ?? "/", origin).pathname;
@@ -56,6 +57,18 @@ function packServer(): Server {
     }
     if (path === "/huge/big-scene/scene.json")
       return send(200, `{"camera": {}, "pad": "${"x".repeat(3 * 1024 * 1024)}"}`);
+    // texts within the limits that are slow to parse (marked: ~40 s on the page's thread) or to typeset
+    if (path === "/slow/index.json")
+      return send(200, JSON.stringify({ title: "Slow texts", order: ["slow-text", "braces", "two-lights"] }));
+    if (path === "/slow/slow-text/lesson.md") return send(200, "_a".repeat(125_000), "text/markdown");
+    if (path === "/slow/braces/lesson.md")
+      return send(200, `A formula: $${"{".repeat(20_000)}${"}".repeat(20_000)}$`, "text/markdown");
+    const slow = /^\/slow\/(?:slow-text|braces)\/(.*)$/.exec(path);
+    if (slow) {
+      const file = join(repo, "examples", "lesson-pack", "two-lights", slow[1] ?? "");
+      if (!existsSync(file)) return send(404, "not found", "text/plain");
+      return send(200, readFileSync(file), types[extname(file)]);
+    }
     const m = /^\/huge\/big-(text|scene)\/(.*)$/.exec(path);
     const mount = Object.keys(mounts).find((k) => path.startsWith(k));
     if (!mount) return send(404, "not found", "text/plain");
@@ -355,4 +368,32 @@ test("huge files are cut off at their limits and their lessons withheld; the res
     "Two lights, two shadows",
   ]);
   await waitRendered(page);
+});
+
+test("a lesson text that would freeze the page is withheld, and one KaTeX cannot typeset shows its source", async ({
+  page,
+}) => {
+  // The page's thread stays free while the pack loads: a heartbeat every 100 ms never waits 1 s.
+  await page.addInitScript(() => {
+    const w = window as unknown as { longestGap: number };
+    w.longestGap = 0;
+    let last = performance.now();
+    setInterval(() => {
+      const now = performance.now();
+      w.longestGap = Math.max(w.longestGap, now - last);
+      last = now;
+    }, 100);
+  });
+  await openWithPack(page, `${origin}/slow/`);
+  await expect(page.locator('[data-testid=pack-withheld][data-lesson-id="pack:slow-text"]')).toContainText(
+    "slow-text/lesson.md: its Markdown took longer than 3 s to parse",
+  );
+  await page.goto(`./?lessons=${encodeURIComponent(`${origin}/slow/`)}&lesson=pack:braces`);
+  await expect(page.getByTestId("pack-report")).not.toHaveAttribute("data-state", "loading");
+  await expect(page.locator("#lesson-body .lesson-math-error")).toHaveCount(1);
+  await expect(page.locator("#lesson-body")).toContainText("A formula:");
+  await waitRendered(page);
+  expect(await page.evaluate(() => (window as unknown as { longestGap: number }).longestGap)).toBeLessThan(
+    1000,
+  );
 });

@@ -56,7 +56,8 @@ const load = async (file) =>
   (await runnerImport(join(repo, file), { configFile: false, root: repo, logLevel: "error" })).module;
 const { checkMeta, checkTree, checkViewAnswer, problemText } = await load("web/src/teach/lessonCheck.ts");
 const { compareImages } = await load("web/src/views/abDiff.ts");
-const { PACK_LIMITS, LESSON_FOLDER, imageSources } = await load("web/src/teach/pack.ts");
+const { PACK_LIMITS, LESSON_FOLDER, imageSourcesOf } = await load("web/src/teach/pack.ts");
+const { markdownParts } = await load("web/src/teach/markdown.ts");
 
 let errors = 0;
 let warnings = 0;
@@ -163,7 +164,22 @@ function checkLesson(dir, folder, label) {
   if (existsSync(file("lesson.md"))) {
     size(file("lesson.md"), PACK_LIMITS.textBytes, `${where}/lesson.md`, "a lesson text");
     const md = readFileSync(file("lesson.md"), "utf8");
-    const srcs = imageSources(md);
+    // parsed as the page parses a pack's text, within the same deadline and limits (pack.ts)
+    const t0 = performance.now();
+    let parts = { html: "", math: [] };
+    try {
+      parts = markdownParts(md);
+    } catch (e) {
+      say(`${where}/lesson.md: its Markdown could not be parsed: ${e.message}`);
+    }
+    const ms = performance.now() - t0;
+    if (ms > PACK_LIMITS.markdownMs)
+      say(`${where}/lesson.md: its Markdown took ${(ms / 1000).toFixed(1)} s to parse; the page withholds a lesson whose text takes over ${PACK_LIMITS.markdownMs / 1000} s`);
+    if (parts.math.length > PACK_LIMITS.formulasPerLesson)
+      say(`${where}/lesson.md: ${parts.math.length} formulas; a pack's lesson may have at most ${PACK_LIMITS.formulasPerLesson}`);
+    if (parts.html.length > PACK_LIMITS.htmlChars)
+      say(`${where}/lesson.md: its HTML is ${parts.html.length} characters; a pack's lesson may have at most ${PACK_LIMITS.htmlChars}`);
+    const srcs = imageSourcesOf(parts.html);
     if (srcs.length > PACK_LIMITS.imagesPerLesson)
       say(`${where}/lesson.md: ${srcs.length} images; a pack shows at most ${PACK_LIMITS.imagesPerLesson} per lesson`, true);
     for (const src of srcs) {

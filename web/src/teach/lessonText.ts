@@ -17,15 +17,25 @@ import type { LessonSource } from "./lessons";
 import { type MathPiece, markdownParts, restoreMath } from "./markdown";
 
 export function typeset(m: MathPiece): string {
-  return katex.renderToString(m.tex, {
-    displayMode: m.display,
-    throwOnError: false,
-    output: "htmlAndMathml",
-    trust: false,
-    // a formula's macros cannot grow without bound (a hostile \def loop): KaTeX's own limit, stated
-    maxExpand: 1000,
-    maxSize: 20,
-  });
+  try {
+    return katex.renderToString(m.tex, {
+      displayMode: m.display,
+      throwOnError: false,
+      output: "htmlAndMathml",
+      trust: false,
+      // a formula's macros cannot grow without bound (a hostile \def loop): KaTeX's own limit, stated
+      maxExpand: 1000,
+      maxSize: 20,
+    });
+  } catch (e) {
+    // throwOnError covers TeX errors, not the engine's own (a formula nested 20,000 braces deep
+    // overflows KaTeX's stack): the formula is shown as its source, with why
+    const span = document.createElement("span");
+    span.className = "lesson-math-error";
+    span.title = `this formula could not be typeset: ${(e as Error).message}`;
+    span.textContent = m.display ? `$$${m.tex}$$` : `$${m.tex}$`;
+    return span.outerHTML;
+  }
 }
 
 /** What the author's HTML may not contain (on top of DOMPurify's own rules: no script, no handlers). */
@@ -156,7 +166,8 @@ export function renderLessonHtml(md: string, source?: LessonSource): string {
     p.textContent = md;
     return p.outerHTML;
   }
-  const { html: raw, math } = markdownParts(md);
+  // a pack's text was parsed when the pack loaded, off the page's thread and within its limits
+  const { html: raw, math } = source?.parsed ?? markdownParts(md);
   let frag: DocumentFragment | null;
   current = source;
   try {

@@ -3,6 +3,7 @@
 // lesson may have more scenes, lessons/<id>/scene-<name>.json (a broken variant to compare, say),
 // which the lesson panel offers to open (lesson.json "scenes" gives each a title and summary).
 
+import type { MarkdownParts } from "./markdown";
 export interface LessonMeta {
   title?: string;
   summary?: string;
@@ -30,6 +31,8 @@ export interface LessonSource {
   base: string;
   /** The pack's images the text uses, fetched and checked when the pack loaded: src as written → data: URL. */
   images: Record<string, string>;
+  /** lesson.md as parsed when the pack loaded (off the page's thread, within its limits). */
+  parsed?: MarkdownParts;
 }
 
 export interface Lesson {

@@ -103,8 +103,14 @@ export function restoreMath(html: string, math: MathPiece[], typeset: (m: MathPi
 
 const marked = new Marked({ gfm: true, breaks: false, async: false });
 
+/** A lesson text parsed: its HTML with the math as placeholders, and the math. */
+export interface MarkdownParts {
+  html: string;
+  math: MathPiece[];
+}
+
 /** Markdown → HTML with the math still as placeholders (to sanitize before the math goes back in). */
-export function markdownParts(md: string): { html: string; math: MathPiece[] } {
+export function markdownParts(md: string): MarkdownParts {
   const { text, math } = protectMath(md);
   return { html: marked.parse(text, { async: false }) as string, math };
 }

@@ -3,6 +3,8 @@
 import { existsSync, readFileSync } from "node:fs";
 import { join, resolve } from "node:path";
 import { describe, expect, it } from "vitest";
+import { markdownParts } from "./markdown";
+import { markdownError } from "./markdownOffThread";
 import {
   type FetchLike,
   imageSources,
@@ -161,6 +163,37 @@ describe("loadPack", () => {
       limits: { packBytes: 4000 },
     });
     expect(JSON.stringify(small.report)).toMatch(/larger than .* in all/);
+  });
+
+  it("a lesson text that is slow to parse, or has too many formulas, is withheld with why", async () => {
+    const s = server(example, "ex/", {
+      [`${HOST}ex/two-lights/lesson.md`]: () => new Response("$x$ ".repeat(30)),
+    });
+    // the page's parser rejects after its deadline (markdownOffThread.ts); here, a stand-in
+    const p = await loadPack(`${HOST}ex/`, {
+      fetch: s.fetch,
+      pageHref: PAGE,
+      limits: { formulasPerLesson: 10 },
+      markdown: async (md, ms) => {
+        if (md.includes("Snell")) throw new Error(`its Markdown took longer than ${ms / 1000} s to parse`);
+        return markdownParts(md);
+      },
+    });
+    const reasons = (id: string) => p.report.withheld.find((x) => x.id === id)?.reasons.join() ?? "";
+    expect(reasons("pack:glass-block")).toMatch(/glass-block\/lesson\.md: its Markdown took longer than 3 s/);
+    expect(reasons("pack:two-lights")).toMatch(/two-lights\/lesson\.md: 30 formulas; at most 10/);
+    expect(p.lessons.map((l) => l.id)).toEqual(["pack:hall-of-mirrors"]);
+    // what the page shows is what was parsed here
+    expect(p.lessons[0]?.source?.parsed?.html).toContain("<p>");
+  });
+
+  it("names marked's failures without its plea", () => {
+    expect(
+      markdownError(
+        "Maximum call stack size exceeded\nPlease report this to https://github.com/markedjs/marked.",
+      ),
+    ).toBe("its Markdown is nested too deeply to render (Maximum call stack size exceeded)");
+    expect(markdownError("boom")).toBe("its Markdown could not be parsed: boom");
   });
 
   it("a file that does not answer in time is reported", async () => {

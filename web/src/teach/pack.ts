@@ -9,7 +9,7 @@
 import { readCapped } from "../lib/readCapped";
 import { checkMeta, type LessonProblem, problemText } from "./lessonCheck";
 import type { Lesson, LessonMeta, LessonScene, PackReport } from "./lessons";
-import { markdownParts } from "./markdown";
+import { type MarkdownParts, markdownParts } from "./markdown";
 
 /** Every limit on a pack (docs/authoring.md lists them; lesson:check applies the same). */
 export const PACK_LIMITS = {
@@ -23,6 +23,12 @@ export const PACK_LIMITS = {
   metaBytes: 64 * 1024,
   /** lesson.md, bytes. */
   textBytes: 256 * 1024,
+  /** lesson.md's parse, ms (off the page's thread: markdownOffThread.ts). */
+  markdownMs: 3_000,
+  /** Formulas ($…$, $$…$$) in a lesson text: KaTeX typesets them on the page's thread (≈ 0.3 ms each). */
+  formulasPerLesson: 2_000,
+  /** A lesson text's HTML, characters (what the page sanitizes and shows). */
+  htmlChars: 2 * 1024 * 1024,
   /** Other scenes (lesson.json "scenes") per lesson. */
   scenesPerLesson: 8,
   /** Images per lesson text, and bytes per image (PNG, JPEG, GIF or WebP). */
@@ -241,7 +247,11 @@ function base64(b: Uint8Array): string {
 
 /** The image sources a lesson text names: Markdown images and <img src> in its HTML. */
 export function imageSources(md: string): string[] {
-  const { html } = markdownParts(md);
+  return imageSourcesOf(markdownParts(md).html);
+}
+
+/** The image sources of a lesson text's HTML (`markdownParts`). */
+export function imageSourcesOf(html: string): string[] {
   const out = new Set<string>();
   for (const m of html.matchAll(/<img\b[^>]*?\ssrc\s*=\s*(?:"([^"]*)"|'([^']*)'|([^\s>]+))/gi)) {
     const src = m[1] ?? m[2] ?? m[3] ?? "";
@@ -283,7 +293,14 @@ export interface PackOptions {
   fetch: FetchLike;
   pageHref: string;
   limits?: Partial<PackLimits>;
+  /**
+   * Parses a lesson text, rejecting with the reason after `deadlineMs`. The page's runs in a worker
+   * (markdownOffThread.ts), so a slow text cannot freeze it; by default (tests, tools) in place.
+   */
+  markdown?: (md: string, deadlineMs: number) => Promise<MarkdownParts>;
 }
+
+const parseInPlace = async (md: string): Promise<MarkdownParts> => markdownParts(md);
 
 /** Fetches and checks a pack (not its trees: packCheck.ts). Never throws: failures are in the report. */
 export async function loadPack(spec: string, o: PackOptions): Promise<LoadedPack> {
@@ -350,7 +367,15 @@ export async function loadPack(spec: string, o: PackOptions): Promise<LoadedPack
 
   const loaded = await mapLimit(folders, L.parallel, async (folder) => {
     try {
-      return await loadLesson(folder, urls.base, report.title, urls.index, get, L);
+      return await loadLesson(
+        folder,
+        urls.base,
+        report.title,
+        urls.index,
+        get,
+        L,
+        o.markdown ?? parseInPlace,
+      );
     } catch (e) {
       return { folder, error: [(e as Error).message] };
     }
@@ -379,6 +404,7 @@ async function loadLesson(
   indexUrl: string,
   get: (url: string, max: number) => Promise<Uint8Array>,
   L: PackLimits,
+  parse: (md: string, deadlineMs: number) => Promise<MarkdownParts>,
 ): Promise<{ lesson: Lesson; notes: string[] } | { folder: string; error: string[] }> {
   const base = new URL(`${folder}/`, packBase).href;
   const where = folder;
@@ -451,10 +477,29 @@ async function loadLesson(
   }
   if (errors.length) return { folder, error: errors };
 
+  // the text, parsed within its deadline and its limits (the page shows what was parsed here)
+  let parsed: MarkdownParts | undefined;
+  if (markdown !== null) {
+    try {
+      parsed = await parse(markdown, L.markdownMs);
+    } catch (e) {
+      return { folder, error: [`${where}/lesson.md: ${(e as Error).message}`] };
+    }
+    if (parsed.math.length > L.formulasPerLesson)
+      errors.push(
+        `${where}/lesson.md: ${parsed.math.length.toLocaleString("en")} formulas; at most ${L.formulasPerLesson.toLocaleString("en")} are typeset in a lesson text`,
+      );
+    if (parsed.html.length > L.htmlChars)
+      errors.push(
+        `${where}/lesson.md: its HTML is ${parsed.html.length.toLocaleString("en")} characters; at most ${L.htmlChars.toLocaleString("en")} are shown`,
+      );
+    if (errors.length) return { folder, error: errors };
+  }
+
   // the pack's own images the text shows, inlined; any other image stays a note in the text
   const images: Record<string, string> = {};
-  if (markdown !== null) {
-    const srcs = imageSources(markdown);
+  if (parsed) {
+    const srcs = imageSourcesOf(parsed.html);
     let n = 0;
     for (const src of srcs) {
       let url: URL;
@@ -493,7 +538,7 @@ async function loadLesson(
       sceneJson,
       markdown,
       scenes,
-      source: { pack: { title: packTitle, url: indexUrl }, packBase, base, images },
+      source: { pack: { title: packTitle, url: indexUrl }, packBase, base, images, parsed },
     },
     notes,
   };

@@ -25,6 +25,7 @@ import { RenderPool } from "../../render/pool";
 import { LessonPanel, sceneTitle } from "../../teach/lessonPanel";
 import { type Lesson, loadCatalog } from "../../teach/lessons";
 import { renderLessonHtml } from "../../teach/lessonText";
+import { parseMarkdownOffThread } from "../../teach/markdownOffThread";
 import { openPack } from "../../teach/packCheck";
 import { packLoading, showPackReport } from "../../teach/packReport";
 import { Presenter } from "../../teach/presenter";
@@ -54,6 +55,7 @@ if (app.packUrl) {
     progress,
     fetch: (url, init) => fetch(url, init),
     pageHref: location.href,
+    markdown: parseMarkdownOffThread,
     tracer: () => new RenderPool({ size: 1, make: () => app.makeWorker() }),
   });
   showPackReport(packReportEl, report);

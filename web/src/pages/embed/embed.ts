@@ -21,6 +21,7 @@ import { makeTiles } from "../../render/tiles";
 import { tracerWorker } from "../../render/tracerWorker";
 import { loadCatalog } from "../../teach/lessons";
 import { withLessonSettings } from "../../teach/lessonView";
+import { parseMarkdownOffThread } from "../../teach/markdownOffThread";
 import { packParam, withPackParam } from "../../teach/pack";
 import { openPack } from "../../teach/packCheck";
 import { Stepper } from "../../teach/stepper";
@@ -43,6 +44,7 @@ if (packUrl)
   await openPack(catalog, packUrl, {
     fetch: (url, init) => fetch(url, init),
     pageHref: location.href,
+    markdown: parseMarkdownOffThread,
     tracer: () =>
       new RenderPool({
         size: 1,
