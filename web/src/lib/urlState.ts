@@ -1,6 +1,8 @@
 // The view's state in the URL: ?lesson=…&pixel=X,Y&max_depth=…&min_contribution=…&epsilon=…
 // &offset=robust|fixed|none&shadows=off&…&orbit=yaw,pitch,distance&scene=URL — a link reopens the same
 // view. An edited scene travels in the fragment instead (#scene=…, edit/sceneLink.ts).
+
+import { inRange, rangeText } from "../core/settingRanges";
 import { type OffsetMethod, TERM_NAMES, type TermName, type TracerOptions } from "../core/types";
 
 export interface Orbit {
@@ -74,18 +76,13 @@ export function parseState(search: string): { state: UrlState; problems: string[
     if (m) state.pixel = [Number(m[1]), Number(m[2])];
     else bad("pixel", pixel, "expected X,Y (whole numbers)");
   }
-  const md = q.get("max_depth");
-  if (md !== null) {
-    const v = num(md);
-    if (v !== null && Number.isInteger(v) && v >= 0) state.max_depth = v;
-    else bad("max_depth", md, "expected a whole number ≥ 0");
-  }
-  for (const key of ["min_contribution", "epsilon"] as const) {
+  // the core's ranges (core/settingRanges.ts): a value past them would fail the render
+  for (const key of ["max_depth", "min_contribution", "epsilon"] as const) {
     const s = q.get(key);
     if (s === null) continue;
     const v = num(s);
-    if (v !== null && v >= 0) state[key] = v;
-    else bad(key, s, "expected a number ≥ 0");
+    if (inRange(key, v)) state[key] = v;
+    else bad(key, s, `expected ${rangeText(key)}`);
   }
   const offset = q.get("offset");
   if (offset !== null) {

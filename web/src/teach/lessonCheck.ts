@@ -9,6 +9,7 @@
 // trees and images always come from the core; nothing here traces. Every problem names its file
 // and field, so an author knows what to change.
 
+import { inRange, rangeText } from "../core/settingRanges";
 import type { PruneReason, RayKind, RayNode } from "../core/types";
 import { TERM_NAMES } from "../core/types";
 import type { AbDifference } from "../views/abDiff";
@@ -155,12 +156,8 @@ function checkSettings(s: unknown, bad: Bad): void {
   }
   for (const [k, v] of Object.entries(s)) {
     const f = `settings.${k}`;
-    if (k === "max_depth") {
-      if (!isInt(v) || v < 0 || v > 64) bad(f, "a whole number from 0 to 64");
-    } else if (k === "min_contribution") {
-      if (typeof v !== "number" || !(v >= 0 && v <= 1)) bad(f, "a number from 0 to 1");
-    } else if (k === "epsilon") {
-      if (typeof v !== "number" || !(v >= 0 && v <= 1e6)) bad(f, "a number from 0 to 1e6");
+    if (k === "max_depth" || k === "min_contribution" || k === "epsilon") {
+      if (!inRange(k, v)) bad(f, rangeText(k));
     } else if (k === "offset") {
       if (v !== "robust" && v !== "fixed" && v !== "none") bad(f, "one of robust, fixed, none");
     } else if (k === "terms") {

@@ -6,6 +6,7 @@
 // apart from lib/urlState.ts and appended to its query like the labs' state. Pure
 // (viewState.test.ts).
 
+import { inRange, rangeText } from "../core/settingRanges";
 import { type OffsetMethod, TERM_NAMES, type TermName, type TracerOptions } from "../core/types";
 import type { ScenePin } from "./scenePin";
 import { VIEWS, type ViewName } from "./stats";
@@ -48,18 +49,9 @@ export function parseAb(text: string): { ab: AbSetting | null; problem: string |
   const value = at < 0 ? "" : text.slice(at + 1);
   const number = value.trim() === "" ? Number.NaN : Number(value);
   const fail = (why: string) => ({ ab: null, problem: `ab=${text}: ${why}` });
-  if (option === "max_depth") {
-    if (Number.isInteger(number) && number >= 0 && number <= 64)
-      return { ab: { option, value: number }, problem: null };
-    return fail("max_depth must be a whole number from 0 to 64");
-  }
-  if (option === "min_contribution") {
-    if (number >= 0 && number <= 1) return { ab: { option, value: number }, problem: null };
-    return fail("min_contribution must be a number from 0 to 1");
-  }
-  if (option === "epsilon") {
-    if (number >= 0 && number <= 1e6) return { ab: { option, value: number }, problem: null };
-    return fail("epsilon must be a number from 0 to 1e6");
+  if (option === "max_depth" || option === "min_contribution" || option === "epsilon") {
+    if (inRange(option, number)) return { ab: { option, value: number }, problem: null };
+    return fail(`${option} must be ${rangeText(option)}`);
   }
   if (option === "offset") {
     if ((OFFSETS as readonly string[]).includes(value))
