@@ -303,7 +303,7 @@ test.describe("the hostile twin", () => {
     await waitRendered(page);
     const html = await page.evaluate(() =>
       (window as unknown as { rayTreeLab: { renderMarkdown(md: string): string } }).rayTreeLab.renderMarkdown(
-        '<img src="https://example.org/a.png"> <a href="javascript:alert(1)">x</a> <b style="color:red" id="image" data-testid="image">b</b> $x^2$',
+        '<img src="https://example.org/a.png"> <a href="javascript:alert(1)">x</a> <b style="color:red" id="image" data-testid="image">b</b> $x^2$ <table background="https://example.org/t.png"><tr><td background="https://example.org/c.png">c</td></tr></table>',
       ),
     );
     expect(html).not.toContain("<img");
@@ -311,6 +311,9 @@ test.describe("the hostile twin", () => {
     expect(html).toContain("<b>b</b>");
     expect(html).toContain("katex");
     expect(html).toContain("image not shown");
+    // HTML's old image attributes go too (the CSP would block the request, with a console error)
+    expect(html).toContain("<td>c</td>");
+    expect(html).not.toContain("background");
   });
 });
 

@@ -64,7 +64,23 @@ const AUTHOR_FORBID_TAGS = [
   "dialog",
   "template",
 ];
-const AUTHOR_FORBID_ATTR = ["style", "id", "name", "class", "srcset", "target", "tabindex", "autofocus"];
+// `background` and the like: HTML's old attributes that load an image (the CSP would stop the
+// request, with a console error; the text says no image but the pack's own is loaded)
+const AUTHOR_FORBID_ATTR = [
+  "style",
+  "id",
+  "name",
+  "class",
+  "srcset",
+  "target",
+  "tabindex",
+  "autofocus",
+  "background",
+  "poster",
+  "lowsrc",
+  "dynsrc",
+  "ping",
+];
 
 /** Why an image is not shown, or null when `src` is one of the lesson's own (already inlined). */
 function imageProblem(src: string, source: LessonSource | undefined): string {
