@@ -55,10 +55,25 @@ describe("the editor's text", () => {
 
   it("an edit too large for localStorage is not kept, and an older one is forgotten", () => {
     const storage = memoryStorage();
-    expect(saveEdit(storage, "l", { text: "a", good: "a" })).toBe(true);
+    expect(saveEdit(storage, "l", { text: "a", good: "a" })).toBeNull();
     expect(loadEdit(storage, "l")).toEqual({ text: "a", good: "a" });
     const big = "x".repeat(MAX_STORED_EDIT_CHARS);
-    expect(saveEdit(storage, "l", { text: big, good: "b" })).toBe(false);
+    expect(saveEdit(storage, "l", { text: big, good: "b" })).toBe("too large to keep in this browser");
+    expect(loadEdit(storage, "l")).toBeNull();
+  });
+
+  it("a full storage is said, and the lesson's older edit is forgotten (it was swallowed, and came back)", () => {
+    const storage = memoryStorage();
+    expect(saveEdit(storage, "l", { text: "old", good: "old" })).toBeNull();
+    const full = {
+      ...storage,
+      getItem: (k: string) => storage.getItem(k),
+      removeItem: (k: string) => storage.removeItem(k),
+      setItem: () => {
+        throw new DOMException("quota", "QuotaExceededError");
+      },
+    } as Storage;
+    expect(saveEdit(full, "l", { text: "new", good: "new" })).toMatch(/storage for the site is full/);
     expect(loadEdit(storage, "l")).toBeNull();
   });
 });

@@ -48,16 +48,37 @@ export function loadEdit(storage: Storage | null, lessonId: string): StoredEdit 
  */
 export const MAX_STORED_EDIT_CHARS = 1_000_000;
 
-/** Keeps (or with null forgets) a lesson's edit; returns false when it was too large to keep. */
-export function saveEdit(storage: Storage | null, lessonId: string, e: StoredEdit | null): boolean {
-  const tooLarge = e !== null && e.text.length + e.good.length > MAX_STORED_EDIT_CHARS;
-  try {
-    if (e === null || tooLarge) storage?.removeItem(KEY + lessonId);
-    else storage?.setItem(KEY + lessonId, JSON.stringify(e));
-  } catch {
-    // storage full or blocked: the edit still lives in the page
+/**
+ * Keeps (or with null forgets) a lesson's edit. Returns null when it is kept (or forgotten), else
+ * why it is not: too large, or the browser's storage for this site full or blocked. An edit not
+ * kept also forgets the lesson's older one, so a reload brings back the lesson's scene, not an
+ * older edit the author has since changed.
+ */
+export function saveEdit(storage: Storage | null, lessonId: string, e: StoredEdit | null): string | null {
+  const forget = () => {
+    try {
+      storage?.removeItem(KEY + lessonId);
+    } catch {
+      // blocked: nothing is kept either way
+    }
+  };
+  if (e === null) {
+    forget();
+    return null;
   }
-  return !tooLarge;
+  if (e.text.length + e.good.length > MAX_STORED_EDIT_CHARS) {
+    forget();
+    return "too large to keep in this browser";
+  }
+  try {
+    storage?.setItem(KEY + lessonId, JSON.stringify(e));
+    return null;
+  } catch (err) {
+    forget();
+    return (err as Error).name === "QuotaExceededError"
+      ? "not kept: this browser's storage for the site is full (other lessons' edits fill it: “Reset to the lesson's scene” there frees theirs)"
+      : "not kept: this browser does not let the page store it";
+  }
 }
 
 /**
@@ -477,12 +498,14 @@ export class SceneEditor {
     const id = this.o.lessonId();
     const changed = text !== this.lastGood;
     this.lastGood = text;
-    let kept = true;
+    let notKept: string | null = null;
     if (id && !this.shared) {
       if (text === this.o.lessonScene()) saveEdit(this.o.storage, id, null);
-      else kept = saveEdit(this.o.storage, id, { text, good: text });
+      else notKept = saveEdit(this.o.storage, id, { text, good: text });
     }
-    const note = kept ? "" : " (Too large to keep in this browser: a reload brings back the lesson's scene.)";
+    const note = notKept
+      ? ` (${notKept[0]?.toUpperCase()}${notKept.slice(1)}: a reload brings back the lesson's scene; “Save scene file” keeps it as a file.)`
+      : "";
     const say = validNote || (changed ? "Valid — rendering the edited scene." : "Valid.");
     this.setStatus("valid", `${say}${note}`);
     if (apply && changed) this.o.apply(text);
