@@ -259,6 +259,23 @@ describe("checkPackTrees (with a fake tracer: the browser uses the core in a wor
     );
     expect(p.report.listed).not.toContain("pack:broken-scene");
   });
+
+  it("checks the whole pack within its budget: the lessons it does not reach are withheld, unchecked", async () => {
+    const s = server(example, "ex/");
+    const loaded = await loadPack(`${HOST}ex/`, { fetch: s.fetch, pageHref: PAGE });
+    const t = tracer();
+    // every tree takes 80 ms (a runaway scene takes the workers' 20 s): the budget is 100 ms
+    t.trace = () => new Promise((ok) => setTimeout(() => ok(JSON.stringify(tree)), 80));
+    const p = await checkPackTrees(loaded, t, undefined, 100);
+    expect(t.ended).toBe(true);
+    const why = Object.fromEntries(p.report.withheld.map((w) => [w.id, w.reasons.join("\n")]));
+    expect(why["pack:glass-block"]).toMatch(
+      /glass-block: its tree was not traced in time: .* longer than 0\.1 s in all/,
+    );
+    expect(why["pack:two-lights"]).toMatch(/two-lights: not checked: .* longer than 0\.1 s in all/);
+    // the first was checked in time (the fake tree may fail its expect, but not the budget)
+    expect(why["pack:hall-of-mirrors"] ?? "").not.toMatch(/in all/);
+  });
 });
 
 describe("imageType / imageSources", () => {

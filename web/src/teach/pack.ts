@@ -40,6 +40,8 @@ export const PACK_LIMITS = {
   fileMs: 15_000,
   /** Files fetched at once. */
   parallel: 4,
+  /** Checking all the pack's lessons' trees (packCheck.ts), ms: each tree also has the workers' own deadline. */
+  checkMs: 30_000,
 } as const;
 
 export type PackLimits = { -readonly [K in keyof typeof PACK_LIMITS]: number };

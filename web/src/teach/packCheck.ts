@@ -12,7 +12,7 @@ import { emptyState, optionsJsonOf } from "../lib/urlState";
 import { checkMeta, checkTree, problemText } from "./lessonCheck";
 import type { Lesson, LessonCatalog, PackReport } from "./lessons";
 import { withLessonSettings } from "./lessonView";
-import { type LoadedPack, loadPack, type PackOptions } from "./pack";
+import { type LoadedPack, loadPack, PACK_LIMITS, type PackOptions } from "./pack";
 
 /** What the check needs of a tracer: the RenderPool's load and trace (render/pool.ts), and an end. */
 export interface PackTracer {
@@ -48,19 +48,41 @@ export async function lessonTreeProblems(l: Lesson, tracer: PackTracer, sceneId:
   return checkTree(checked, tree).map((x) => problemText(where, x));
 }
 
-/** Checks each loaded lesson's tree; the ones that fail move from the lessons to the report's withheld. */
+/**
+ * Checks each loaded lesson's tree; the ones that fail move from the lessons to the report's
+ * withheld. All of it within `budgetMs` (PACK_LIMITS.checkMs): each tree has the workers' own
+ * deadline, but a pack of 40 slow lessons would otherwise keep the page on "Loading…" for minutes;
+ * the lessons the budget does not reach are withheld, unchecked, with the reason.
+ */
 export async function checkPackTrees(
   pack: LoadedPack,
   tracer: PackTracer,
   progress?: (done: number, total: number) => void,
+  budgetMs: number = PACK_LIMITS.checkMs,
 ): Promise<LoadedPack> {
   const ok: Lesson[] = [];
   const withheld = [...pack.report.withheld];
+  const start = Date.now();
+  const over = `checking this pack's lessons took longer than ${budgetMs / 1000} s in all`;
   let id = 0;
   try {
     for (const l of pack.lessons) {
       progress?.(id, pack.lessons.length);
-      const reasons = await lessonTreeProblems(l, tracer, ++id);
+      const left = budgetMs - (Date.now() - start);
+      let reasons: string[];
+      if (left <= 0) reasons = [`${l.id.replace(/^pack:/, "")}: not checked: ${over}`];
+      else {
+        let timer: ReturnType<typeof setTimeout> | undefined;
+        const late = new Promise<string[]>((resolve) => {
+          timer = setTimeout(
+            () => resolve([`${l.id.replace(/^pack:/, "")}: its tree was not traced in time: ${over}`]),
+            left,
+          );
+        });
+        // a trace still running when the budget ends fails with the tracer's end (below), caught there
+        reasons = await Promise.race([lessonTreeProblems(l, tracer, ++id), late]);
+        clearTimeout(timer);
+      }
       if (reasons.length) withheld.push({ id: l.id, title: l.title, reasons });
       else ok.push(l);
     }
@@ -90,7 +112,9 @@ export async function openPack(
   },
 ): Promise<PackReport> {
   const loaded = await loadPack(spec, o);
-  const checked = loaded.lessons.length ? await checkPackTrees(loaded, o.tracer(), o.progress) : loaded;
+  const checked = loaded.lessons.length
+    ? await checkPackTrees(loaded, o.tracer(), o.progress, o.limits?.checkMs ?? PACK_LIMITS.checkMs)
+    : loaded;
   catalog.lessons.push(...checked.lessons);
   catalog.pack = checked.report;
   // a pack's link opens the pack: its default lesson, or its first
