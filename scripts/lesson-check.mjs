@@ -57,7 +57,7 @@ const load = async (file) =>
 const { checkMeta, checkTree, checkViewAnswer, problemText } = await load("web/src/teach/lessonCheck.ts");
 const { compareImages } = await load("web/src/views/abDiff.ts");
 const { PACK_LIMITS, LESSON_FOLDER, imageSourcesOf } = await load("web/src/teach/pack.ts");
-const { markdownParts } = await load("web/src/teach/markdown.ts");
+const { markdownParts, protectMath } = await load("web/src/teach/markdown.ts");
 
 let errors = 0;
 let warnings = 0;
@@ -179,6 +179,13 @@ function checkLesson(dir, folder, label) {
       say(`${where}/lesson.md: ${parts.math.length} formulas; a pack's lesson may have at most ${PACK_LIMITS.formulasPerLesson}`);
     if (parts.html.length > PACK_LIMITS.htmlChars)
       say(`${where}/lesson.md: its HTML is ${parts.html.length} characters; a pack's lesson may have at most ${PACK_LIMITS.htmlChars}`);
+    // a $ the page leaves as text: inline math may not start or end with a space ($x = $ is text)
+    const left = protectMath(md).text.replace(/^(```|~~~)[\s\S]*?^\1/gm, "").replace(/`+[^`]*`+/g, "").replace(/\\\$/g, "");
+    const stray = left.indexOf("$");
+    if (stray >= 0) {
+      const near = left.slice(Math.max(0, stray - 30), stray + 30).replace(/KATEXMATHPLACEHOLDER\d+X/g, "…").replace(/\s+/g, " ").trim();
+      say(`${where}/lesson.md: a $ is shown as text, near "${near}" — inline math may not start or end with a space ($x = $ is not a formula)`, true);
+    }
     const srcs = imageSourcesOf(parts.html);
     if (srcs.length > PACK_LIMITS.imagesPerLesson)
       say(`${where}/lesson.md: ${srcs.length} images; a pack shows at most ${PACK_LIMITS.imagesPerLesson} per lesson`, true);
