@@ -38,6 +38,19 @@ describe("checkMeta", () => {
       expect(fields, f).toContain(f);
     expect(problems.find((p) => p.field === "colour")?.warning).toBe(true);
   });
+
+  it("caps the title and the summary (a 60,000-character title overflowed the header)", () => {
+    const long = checkMeta({ title: "t".repeat(121), summary: "s".repeat(401), pixel: [1, 2] }).problems;
+    const capped = (ps: typeof long) => ps.filter((p) => p.field === "title" || p.field === "summary");
+    expect(capped(long).map((p) => [p.field, p.message])).toEqual([
+      ["title", "121 characters; at most 120 (the page's header and lesson menu show it)"],
+      ["summary", "401 characters; at most 400 (the header shows it under the title)"],
+    ]);
+    expect(
+      capped(checkMeta({ title: "t".repeat(120), summary: "s".repeat(400), pixel: [1, 2] }).problems),
+    ).toEqual([]);
+  });
+
   it("accepts every built-in lesson", () => {
     const index = JSON.parse(readFileSync(resolve("lessons/index.json"), "utf8")) as { order: string[] };
     for (const id of index.order) {

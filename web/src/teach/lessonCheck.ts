@@ -92,6 +92,9 @@ export interface CheckedMeta {
 }
 
 const KNOWN_KEYS = ["title", "summary", "pixel", "question", "expect", "settings", "scenes"];
+/** A lesson's title and summary, characters (a pack's index title is cut at 120 too: pack.ts). */
+export const MAX_TITLE_CHARS = 120;
+export const MAX_SUMMARY_CHARS = 400;
 const SCENE_FILE = /^scene-[A-Za-z0-9_-]+\.json$/;
 const isObject = (v: unknown): v is Record<string, unknown> =>
   v !== null && typeof v === "object" && !Array.isArray(v);
@@ -121,9 +124,20 @@ export function checkMeta(
   for (const k of Object.keys(meta))
     if (!KNOWN_KEYS.includes(k)) bad(k, `unknown field (lesson.json has ${KNOWN_KEYS.join(", ")})`, true);
 
-  if (typeof meta.title === "string" && meta.title.trim()) checked.title = meta.title;
-  else bad("title", "required: the lesson's title, a non-empty string");
+  if (typeof meta.title === "string" && meta.title.trim()) {
+    checked.title = meta.title;
+    if (meta.title.length > MAX_TITLE_CHARS)
+      bad(
+        "title",
+        `${meta.title.length} characters; at most ${MAX_TITLE_CHARS} (the page's header and lesson menu show it)`,
+      );
+  } else bad("title", "required: the lesson's title, a non-empty string");
   if (meta.summary !== undefined && typeof meta.summary !== "string") bad("summary", "must be a string");
+  else if (typeof meta.summary === "string" && meta.summary.length > MAX_SUMMARY_CHARS)
+    bad(
+      "summary",
+      `${meta.summary.length} characters; at most ${MAX_SUMMARY_CHARS} (the header shows it under the title)`,
+    );
 
   const p = meta.pixel;
   if (Array.isArray(p) && p.length === 2 && p.every((v) => isInt(v) && v >= 0))
