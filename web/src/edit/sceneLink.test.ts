@@ -24,6 +24,16 @@ describe("a scene in a link's #scene= fragment", () => {
     expect(await decodeScene(b64url(deflateRawSync(Buffer.from(scene))))).toEqual({ text: scene });
   });
 
+  it("reads a link a tool rewrote: percent-encoded, padded, or in plain base64", async () => {
+    const packed = deflateRawSync(Buffer.from(scene));
+    const plain = packed.toString("base64");
+    expect(plain).toMatch(/[+/=]/);
+    expect(await decodeScene(plain)).toEqual({ text: scene });
+    expect(await decodeScene(encodeURIComponent(plain))).toEqual({ text: scene });
+    expect(await decodeScene(`${await encodeScene(scene)}==`.replace(/==$/, "="))).toEqual({ text: scene });
+    expect(await decodeScene("%E0%A4%A")).toEqual({ error: expect.stringContaining("not base64url") });
+  });
+
   it("is found in a hash and replaces only the fragment of a link", () => {
     expect(sceneFragment("#scene=abc")).toBe("abc");
     expect(sceneFragment("#x=1&scene=abc")).toBe("abc");

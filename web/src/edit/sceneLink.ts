@@ -39,9 +39,23 @@ function toBase64Url(bytes: Uint8Array): string {
   return btoa(bin).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
 }
 
-/** The bytes of base64url text, or null when it is not base64url. */
-function fromBase64Url(s: string): Uint8Array | null {
-  if (!/^[A-Za-z0-9_-]*$/.test(s) || s.length % 4 === 1) return null;
+/**
+ * The bytes of base64url text, or null when it is not base64url. Also read as sent on by tools
+ * that rewrite links: percent-encoded (a chat or mail client), with `=` padding, or in plain
+ * base64's alphabet (`+` and `/`); each maps to the same bytes.
+ */
+function fromBase64Url(sent: string): Uint8Array | null {
+  let s = sent;
+  if (s.includes("%")) {
+    try {
+      s = decodeURIComponent(s);
+    } catch {
+      return null;
+    }
+  }
+  s = s.replace(/=+$/, "");
+  if (!/^[A-Za-z0-9_+/-]*$/.test(s) || s.length % 4 === 1) return null;
+  s = s.replace(/\+/g, "-").replace(/\//g, "_");
   const b64 = s.replace(/-/g, "+").replace(/_/g, "/") + "===".slice((s.length + 3) % 4);
   try {
     const bin = atob(b64);
