@@ -19,6 +19,12 @@ describe("?scene=URL", () => {
     });
     expect(sceneUrl("data:application/json,{}", "https://lab/")).toHaveProperty("error");
     expect(sceneUrl("http://[bad", "https://lab/")).toEqual({ error: "scene=http://[bad: not a URL" });
+    // a user name and password: refused, and the password not shown
+    const cred = sceneUrl("http://u:secret@host.example/s.json", "https://lab/");
+    expect(cred).toEqual({
+      error: expect.stringContaining("scene=http://host.example/s.json (with a user name or password)"),
+    });
+    expect(JSON.stringify(cred)).not.toContain("secret");
   });
 
   it("fetches the text, without credentials", async () => {

@@ -23,6 +23,15 @@ export function sceneUrl(raw: string, base: string): { url: string } | { error: 
   }
   if (u.protocol !== "https:" && u.protocol !== "http:")
     return { error: `scene=${raw}: only http and https URLs are opened` };
+  if (u.username || u.password) {
+    // the browser refuses to fetch such a URL (the page sends no credentials), and the error must
+    // not show the password to the class
+    u.username = "";
+    u.password = "";
+    return {
+      error: `scene=${u.href} (with a user name or password): a scene URL may not carry them; host the file where it can be read without`,
+    };
+  }
   return { url: u.href };
 }
 
