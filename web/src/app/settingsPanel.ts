@@ -68,9 +68,9 @@ export class SettingsPanel {
     });
   }
 
-  /** Shows why the tracer refused the settings (a render error). */
+  /** Shows why the render failed (the tracer refused the settings, or the scene was too costly at them). */
   showRenderError(lines: string[]): void {
-    this.e.error.textContent = `The tracer rejected the settings: ${lines.join("; ")}`;
+    this.e.error.textContent = `The render failed: ${lines.join("; ")}`;
     this.e.error.hidden = false;
   }
 

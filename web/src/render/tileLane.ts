@@ -252,7 +252,8 @@ export class TileLane<K extends TileKind> {
     }
     this.fail(
       `${tileText(job.tile)} stopped ${kills} tracer workers in a row (last: ${reason}), so the render was ` +
-        "stopped. The scene may be too costly at these settings: try a lower max_depth or a higher min_contribution.",
+        "stopped. The scene may be too costly at these settings: try a lower max_depth, a higher min_contribution, " +
+        "or a lower render.max_rays_per_pixel in the scene (each pixel's ray budget).",
     );
   }
 

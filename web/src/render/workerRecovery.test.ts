@@ -172,7 +172,7 @@ describe("a broken worker is replaced and its tiles handed on", () => {
     await vi.advanceTimersByTimeAsync(TILE_MS + 10);
     expect(r.log.errors.length).toBe(1);
     expect(r.log.errors[0]).toBe(
-      `the tile at ${t3.x},${t3.y} (8×8 pixels) stopped 2 tracer workers in a row (last: it ran longer than ${TILE_MS / 1000} s), so the render was stopped. The scene may be too costly at these settings: try a lower max_depth or a higher min_contribution.`,
+      `the tile at ${t3.x},${t3.y} (8×8 pixels) stopped 2 tracer workers in a row (last: it ran longer than ${TILE_MS / 1000} s), so the render was stopped. The scene may be too costly at these settings: try a lower max_depth, a higher min_contribution, or a lower render.max_rays_per_pixel in the scene (each pixel's ray budget).`,
     );
     expect(r.log.done).toBe(0);
     expect(f.made.length).toBe(5);
