@@ -138,7 +138,10 @@ export class Presenter {
    */
   handleKey(ev: KeyboardEvent): boolean {
     if (ev.ctrlKey || ev.metaKey || ev.altKey) return false;
-    const t = ev.target instanceof Element ? ev.target : null;
+    // The innermost target: the scene editor lives in a shadow root, whose host is all that
+    // `ev.target` shows a listener on the document.
+    const inner = ev.composedPath()[0] ?? ev.target;
+    const t = inner instanceof Element ? inner : null;
     if (t?.closest(TYPING)) return false;
     if (this.blank) {
       // Any key brings the screen back, and does only that (as in slide software).
