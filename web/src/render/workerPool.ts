@@ -392,7 +392,13 @@ export class WorkerPool {
       if (this.make) this.replace(slot, null, "", false);
       return;
     }
-    this.replace(slot, head, `it ran longer than ${seconds(head.budget)}`, true, true);
+    this.replace(
+      slot,
+      head,
+      `it did not answer within ${seconds(head.budget)} (it ran that long, or stopped without a word)`,
+      true,
+      true,
+    );
   }
 
   /** A worker trapped, or raised an error event: the message it was running is at fault. */

@@ -172,7 +172,7 @@ describe("a broken worker is replaced and its tiles handed on", () => {
     await vi.advanceTimersByTimeAsync(TILE_MS + 10);
     expect(r.log.errors.length).toBe(1);
     expect(r.log.errors[0]).toBe(
-      `the tile at ${t3.x},${t3.y} (8×8 pixels) stopped 2 tracer workers in a row (last: it ran longer than ${TILE_MS / 1000} s), so the render was stopped. The scene may be too costly at these settings: try a lower max_depth, a higher min_contribution, or a lower render.max_rays_per_pixel in the scene (each pixel's ray budget).`,
+      `the tile at ${t3.x},${t3.y} (8×8 pixels) stopped 2 tracer workers in a row (last: it did not answer within ${TILE_MS / 1000} s (it ran that long, or stopped without a word)), so the render was stopped. The scene may be too costly at these settings: try a lower max_depth, a higher min_contribution, or a lower render.max_rays_per_pixel in the scene (each pixel's ray budget).`,
     );
     expect(r.log.done).toBe(0);
     expect(f.made.length).toBe(5);
@@ -225,7 +225,9 @@ describe("a broken worker is replaced and its tiles handed on", () => {
     await vi.advanceTimersByTimeAsync(REQUEST_MS - 10);
     expect(outcome).toBe("");
     await vi.advanceTimersByTimeAsync(20);
-    expect(outcome).toBe(`it ran longer than ${REQUEST_MS / 1000} s, so its worker was replaced`);
+    expect(outcome).toBe(
+      `it did not answer within ${REQUEST_MS / 1000} s (it ran that long, or stopped without a word), so its worker was replaced`,
+    );
   });
 });
 
@@ -246,7 +248,7 @@ describe("loads are bounded", () => {
     expect(outcome).toBe("");
     await vi.advanceTimersByTimeAsync(20);
     expect(outcome).toBe(
-      `The scene could not be loaded: it ran longer than ${LOAD_MS / 1000} s, so its worker was replaced.`,
+      `The scene could not be loaded: it did not answer within ${LOAD_MS / 1000} s (it ran that long, or stopped without a word), so its worker was replaced.`,
     );
     const next = pool.load(3, "{}");
     await settle();
