@@ -4,9 +4,6 @@
 // instead of freezing the tab. The page's own lessons are parsed in place (they are the build's).
 import type { MarkdownParts } from "./markdown";
 
-/** How long a lesson text may take to parse, ms (marked parses a normal 256 KB text in < 0.3 s). */
-export const MARKDOWN_MS = 3_000;
-
 /** Why a lesson text could not be parsed: names what happened, without marked's own plea. */
 export function markdownError(message: string): string {
   const m = message
@@ -17,8 +14,11 @@ export function markdownError(message: string): string {
     : `its Markdown could not be parsed: ${m}`;
 }
 
-/** Parses `md` in a worker, rejecting with the reason after `deadlineMs` or on any failure. */
-export function parseMarkdownOffThread(md: string, deadlineMs = MARKDOWN_MS): Promise<MarkdownParts> {
+/**
+ * Parses `md` in a worker, rejecting with the reason after `deadlineMs` (the pack's
+ * `PACK_LIMITS.markdownMs`; marked parses a normal 256 KB text in < 0.3 s) or on any failure.
+ */
+export function parseMarkdownOffThread(md: string, deadlineMs: number): Promise<MarkdownParts> {
   return new Promise((resolve, reject) => {
     const worker = new Worker(new URL("./markdownWorker.ts", import.meta.url), { type: "module" });
     const done = () => {

@@ -69,15 +69,13 @@ export async function checkPackTrees(
     for (const l of pack.lessons) {
       progress?.(id, pack.lessons.length);
       const left = budgetMs - (Date.now() - start);
+      const where = l.id.replace(/^pack:/, "");
       let reasons: string[];
-      if (left <= 0) reasons = [`${l.id.replace(/^pack:/, "")}: not checked: ${over}`];
+      if (left <= 0) reasons = [`${where}: not checked: ${over}`];
       else {
         let timer: ReturnType<typeof setTimeout> | undefined;
         const late = new Promise<string[]>((resolve) => {
-          timer = setTimeout(
-            () => resolve([`${l.id.replace(/^pack:/, "")}: its tree was not traced in time: ${over}`]),
-            left,
-          );
+          timer = setTimeout(() => resolve([`${where}: its tree was not traced in time: ${over}`]), left);
         });
         // a trace still running when the budget ends fails with the tracer's end (below), caught there
         reasons = await Promise.race([lessonTreeProblems(l, tracer, ++id), late]);

@@ -47,11 +47,16 @@ export class Presenter {
   private readonly o: PresenterOptions;
   constructor(o: PresenterOptions) {
     this.o = o;
-    // Which way the focus came (a clicked control leaves the clicker's keys to the presenter).
+    // Which way the focus came (a clicked control leaves the clicker's keys to the presenter); a
+    // click on the blacked-out screen only brings it back.
     document.addEventListener(
       "pointerdown",
-      () => {
+      (ev) => {
         this.pointerDown = true;
+        if (this.blank) {
+          ev.preventDefault();
+          this.setBlank(false);
+        }
       },
       true,
     );
@@ -66,16 +71,6 @@ export class Presenter {
       "focusin",
       () => {
         this.pointerFocus = this.pointerDown;
-      },
-      true,
-    );
-    document.addEventListener(
-      "pointerdown",
-      (ev) => {
-        if (this.blank) {
-          ev.preventDefault();
-          this.setBlank(false);
-        }
       },
       true,
     );

@@ -143,6 +143,15 @@ export class Stepper {
     this.textEl = el("p", { class: "step-text", "data-testid": "step-text" });
     this.phaseEl = el("p", { class: "step-phase muted", "data-testid": "step-phase" });
     this.formulaEl = el("div", { class: "step-formula", "data-testid": "step-formula" });
+    // the formula's type fits its box again when the box's width changes (presenter mode on or off,
+    // a resized column); its height changes with the type, which needs nothing
+    let fittedWidth = 0;
+    new ResizeObserver(() => {
+      const w = this.formulaEl.clientWidth;
+      if (w === fittedWidth) return;
+      fittedWidth = w;
+      fitWidth(this.formulaEl);
+    }).observe(this.formulaEl);
     this.stackEl = el("ol", { class: "call-stack", "data-testid": "call-stack" });
     this.stackEl.setAttribute("aria-label", "Call stack");
     this.codeEl = el("pre", { class: "pseudo-code", "data-testid": "pseudo-code" });
