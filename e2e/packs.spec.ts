@@ -59,11 +59,22 @@ function packServer(): Server {
       return send(200, `{"camera": {}, "pad": "${"x".repeat(3 * 1024 * 1024)}"}`);
     // texts within the limits that are slow to parse (marked: ~40 s on the page's thread) or to typeset
     if (path === "/slow/index.json")
-      return send(200, JSON.stringify({ title: "Slow texts", order: ["slow-text", "braces", "two-lights"] }));
+      return send(
+        200,
+        JSON.stringify({ title: "Slow texts", order: ["slow-text", "braces", "copies", "two-lights"] }),
+      );
     if (path === "/slow/slow-text/lesson.md") return send(200, "_a".repeat(125_000), "text/markdown");
     if (path === "/slow/braces/lesson.md")
       return send(200, `A formula: $${"{".repeat(20_000)}${"}".repeat(20_000)}$`, "text/markdown");
-    const slow = /^\/slow\/(?:slow-text|braces)\/(.*)$/.exec(path);
+    // one formula of 1,000 characters and 10,000 copies of its placeholder typed in the text: KaTeX
+    // would typeset it 10,001 times on the page's thread if the copies counted
+    if (path === "/slow/copies/lesson.md")
+      return send(
+        200,
+        `One formula: $${"x^2+".repeat(250)}1$ ${"KATEXMATHPLACEHOLDER0X ".repeat(10_000)}`,
+        "text/markdown",
+      );
+    const slow = /^\/slow\/(?:slow-text|braces|copies)\/(.*)$/.exec(path);
     if (slow) {
       const file = join(repo, "examples", "lesson-pack", "two-lights", slow[1] ?? "");
       if (!existsSync(file)) return send(404, "not found", "text/plain");
@@ -395,6 +406,12 @@ test("a lesson text that would freeze the page is withheld, and one KaTeX cannot
   await expect(page.getByTestId("pack-report")).not.toHaveAttribute("data-state", "loading");
   await expect(page.locator("#lesson-body .lesson-math-error")).toHaveCount(1);
   await expect(page.locator("#lesson-body")).toContainText("A formula:");
+  await waitRendered(page);
+  await page.goto(`./?lessons=${encodeURIComponent(`${origin}/slow/`)}&lesson=pack:copies`);
+  await expect(page.getByTestId("pack-report")).not.toHaveAttribute("data-state", "loading");
+  await expect(page.locator("#lesson-body")).toContainText("One formula:");
+  await expect(page.locator("#lesson-body .katex")).toHaveCount(1);
+  await expect(page.locator("#lesson-body")).toContainText("KATEXMATHPLACEHOLDER0X KATEXMATHPLACEHOLDER0X");
   await waitRendered(page);
   expect(await page.evaluate(() => (window as unknown as { longestGap: number }).longestGap)).toBeLessThan(
     1000,

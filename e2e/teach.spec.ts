@@ -35,7 +35,7 @@ type Lab = {
       current: string | null;
       steps: { kind: string; nodeId: string; line: number; frames: number }[];
     };
-    renderMarkdown(md: string): string;
+    renderMarkdown(md: string, source?: unknown): string;
   };
 };
 
@@ -160,6 +160,59 @@ test("lesson Markdown is sanitized; math survives", async ({ page, consoleErrors
   const fresh = consoleErrors.splice(before);
   for (const e of fresh)
     expect(e).toMatch(/inline event handler violates the following Content Security Policy/);
+});
+
+test("lesson formulas go back each once, into text outside code, never into an attribute", async ({
+  page,
+}) => {
+  await page.goto("./?lesson=ray-casting");
+  await waitRendered(page);
+  const P = "KATEXMATHPLACEHOLDER0X";
+  const shown = await page.evaluate(
+    ({ P }) => {
+      const render = (md: string, source?: unknown) => {
+        const d = document.createElement("div");
+        d.innerHTML = (window as unknown as Lab).rayTreeLab.renderMarkdown(md, source);
+        return d;
+      };
+      const count = (d: Element) => d.querySelectorAll(".katex").length;
+      // one formula and 2,000 copies of its placeholder, typed or made of an entity and a comment:
+      // KaTeX runs once, not 2,001 times (a pack's limit on formulas counts the real ones only)
+      const copies = render(
+        `$x^2$ ${`${P} `.repeat(2000)} KATEXMATH&#80;LACEHOLDER0X KATEXMATH<!-- -->PLACEHOLDER0X`,
+      );
+      // a formula in a link's title or an attribute: its source there (KaTeX's HTML would break out)
+      const attrs = render('[a](https://example.com "see $x_1$") and <abbr title="$y$">y</abbr>');
+      const code = render(`$z$ and \`${P}\``);
+      // a pack's formulas typeset with its parse, used as they came and sanitized again
+      const packed = render("not shown: the pack's parse is", {
+        pack: { title: "p", url: "https://example.com/p/index.json" },
+        packBase: "https://example.com/p/",
+        base: "https://example.com/p/l/",
+        images: {},
+        parsed: {
+          html: `<p>${P}</p>`,
+          math: [{ tex: "q", display: false }],
+          typeset: ["<b>Q</b><script>window.pwned=3</script>"],
+        },
+      });
+      return {
+        copies: [count(copies), copies.textContent?.split(P).length ?? 0],
+        link: attrs.querySelector("a")?.getAttribute("title"),
+        abbr: attrs.querySelector("abbr")?.getAttribute("title"),
+        attrsKatex: count(attrs),
+        code: [count(code), code.querySelector("code")?.textContent],
+        packed: packed.innerHTML,
+      };
+    },
+    { P },
+  );
+  expect(shown.copies).toEqual([1, 2003]);
+  expect(shown.link).toBe("see $x_1$");
+  expect(shown.abbr).toBe("$y$");
+  expect(shown.attrsKatex).toBe(0);
+  expect(shown.code).toEqual([1, P]);
+  expect(shown.packed).toMatch(/^<p><b>Q<\/b><\/p>\s*$/);
 });
 
 // ---------------------------------------------------------------------------------------------- stepper

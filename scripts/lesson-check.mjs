@@ -58,6 +58,7 @@ const { checkMeta, checkTree, checkViewAnswer, problemText } = await load("web/s
 const { compareImages } = await load("web/src/views/abDiff.ts");
 const { PACK_LIMITS, LESSON_FOLDER, imageSourcesOf } = await load("web/src/teach/pack.ts");
 const { markdownParts, protectMath } = await load("web/src/teach/markdown.ts");
+const { typeset } = await load("web/src/teach/typeset.ts");
 
 let errors = 0;
 let warnings = 0;
@@ -164,21 +165,25 @@ function checkLesson(dir, folder, label) {
   if (existsSync(file("lesson.md"))) {
     size(file("lesson.md"), PACK_LIMITS.textBytes, `${where}/lesson.md`, "a lesson text");
     const md = readFileSync(file("lesson.md"), "utf8");
-    // parsed as the page parses a pack's text, within the same deadline and limits (pack.ts)
+    // parsed and typeset as the page does a pack's text, within the same deadline and limits (pack.ts)
     const t0 = performance.now();
     let parts = { html: "", math: [] };
+    let typesetChars = 0;
     try {
       parts = markdownParts(md);
+      if (parts.math.length <= PACK_LIMITS.formulasPerLesson)
+        for (const m of parts.math) typesetChars += typeset(m).length;
     } catch (e) {
       say(`${where}/lesson.md: its Markdown could not be parsed: ${e.message}`);
     }
     const ms = performance.now() - t0;
     if (ms > PACK_LIMITS.markdownMs)
-      say(`${where}/lesson.md: its Markdown took ${(ms / 1000).toFixed(1)} s to parse; the page withholds a lesson whose text takes over ${PACK_LIMITS.markdownMs / 1000} s`);
+      say(`${where}/lesson.md: its Markdown took ${(ms / 1000).toFixed(1)} s to parse and typeset; the page withholds a lesson whose text takes over ${PACK_LIMITS.markdownMs / 1000} s`);
     if (parts.math.length > PACK_LIMITS.formulasPerLesson)
       say(`${where}/lesson.md: ${parts.math.length} formulas; a pack's lesson may have at most ${PACK_LIMITS.formulasPerLesson}`);
-    if (parts.html.length > PACK_LIMITS.htmlChars)
-      say(`${where}/lesson.md: its HTML is ${parts.html.length} characters; a pack's lesson may have at most ${PACK_LIMITS.htmlChars}`);
+    const chars = parts.html.length + typesetChars;
+    if (chars > PACK_LIMITS.htmlChars)
+      say(`${where}/lesson.md: its HTML, with the formulas typeset, is ${chars} characters; a pack's lesson may have at most ${PACK_LIMITS.htmlChars}`);
     // a $ the page leaves as text: inline math may not start or end with a space ($x = $ is text)
     const left = protectMath(md).text.replace(/^(```|~~~)[\s\S]*?^\1/gm, "").replace(/`+[^`]*`+/g, "").replace(/\\\$/g, "");
     const stray = left.indexOf("$");

@@ -8,35 +8,15 @@
 //     a new tab without a referrer; images only the pack's own files, fetched and checked when the
 //     pack was loaded (pack.ts) and inlined as data: URLs — any other image is replaced by a note;
 //  2. the formulas are typeset by KaTeX from their TeX (trust: false, so no \href, \url or HTML
-//     extensions) into the placeholders;
+//     extensions; a pack's off the page's thread, with its parse) into the placeholders that are
+//     text outside code, each formula once (placeMath); a placeholder in an attribute becomes the
+//     formula's TeX source;
 //  3. the whole is sanitized again with KaTeX's needs (its classes, inline styles and MathML).
 import DOMPurify from "dompurify";
-import katex from "katex";
 import "katex/dist/katex.min.css";
 import type { LessonSource } from "./lessons";
-import { type MathPiece, markdownParts, restoreMath } from "./markdown";
-
-export function typeset(m: MathPiece): string {
-  try {
-    return katex.renderToString(m.tex, {
-      displayMode: m.display,
-      throwOnError: false,
-      output: "htmlAndMathml",
-      trust: false,
-      // a formula's macros cannot grow without bound (a hostile \def loop): KaTeX's own limit, stated
-      maxExpand: 1000,
-      maxSize: 20,
-    });
-  } catch (e) {
-    // throwOnError covers TeX errors, not the engine's own (a formula nested 20,000 braces deep
-    // overflows KaTeX's stack): the formula is shown as its source, with why
-    const span = document.createElement("span");
-    span.className = "lesson-math-error";
-    span.title = `this formula could not be typeset: ${(e as Error).message}`;
-    span.textContent = m.display ? `$$${m.tex}$$` : `$${m.tex}$`;
-    return span.outerHTML;
-  }
-}
+import { type MathPiece, markdownParts, placeholdersAsSource, splitPlaceholders } from "./markdown";
+import { typeset } from "./typeset";
 
 /** What the author's HTML may not contain (on top of DOMPurify's own rules: no script, no handlers). */
 const AUTHOR_FORBID_TAGS = [
@@ -170,6 +150,41 @@ function placeImages(root: DocumentFragment, source: LessonSource | undefined): 
   }
 }
 
+const MATH_MARK = /<span data-lesson-math="(\d+)"><\/span>/g;
+
+/**
+ * Marks where each formula goes: a placeholder in a text node outside code becomes an empty
+ * `<span data-lesson-math=i>` (filled in by renderLessonHtml), each formula once; one in an
+ * attribute (a link's title) becomes the formula's source. Markdown may put a formula's
+ * placeholder in an attribute, and KaTeX's HTML pasted there would break out of it.
+ */
+function placeMath(root: DocumentFragment, math: readonly MathPiece[]): void {
+  if (math.length === 0) return;
+  const used = new Set<number>();
+  const walker = document.createTreeWalker(root, NodeFilter.SHOW_TEXT);
+  const texts: Text[] = [];
+  for (let n = walker.nextNode(); n; n = walker.nextNode()) texts.push(n as Text);
+  for (const t of texts) {
+    if (t.parentElement?.closest("code, pre")) continue;
+    const parts = splitPlaceholders(t.data, math.length, used);
+    if (!parts.some((p) => typeof p === "number")) continue;
+    t.replaceWith(
+      ...parts.map((p) => {
+        if (typeof p === "string") return p;
+        const mark = document.createElement("span");
+        mark.setAttribute("data-lesson-math", String(p));
+        return mark;
+      }),
+    );
+  }
+  for (const el of root.querySelectorAll("*")) {
+    for (const a of [...el.attributes]) {
+      const v = placeholdersAsSource(a.value, math);
+      if (v !== a.value) el.setAttribute(a.name, v);
+    }
+  }
+}
+
 /**
  * Lesson Markdown → sanitized HTML (scripts, event handlers, javascript: URLs, remote images and
  * styling removed). `source`: the lesson pack the text comes from (its links resolve against the
@@ -200,11 +215,18 @@ export function renderLessonHtml(md: string, source?: LessonSource): string {
   const box = document.createElement("div");
   if (frag) {
     placeImages(frag, source);
+    placeMath(frag, math);
     box.append(frag);
   }
-  const html = box.innerHTML;
-  // KaTeX's output goes in where the author's text had a formula, then the whole is checked again
-  return DOMPurify.sanitize(restoreMath(html, math, typeset), {
+  // KaTeX's output goes in where placeMath marked a formula (a mark the author's text cannot make:
+  // the strict pass removed every data-* attribute), then the whole is checked again
+  const done = source?.parsed?.typeset;
+  const html = box.innerHTML.replace(MATH_MARK, (whole, d: string) => {
+    const i = Number(d);
+    const m = math[i];
+    return m ? (done?.[i] ?? typeset(m)) : whole;
+  });
+  return DOMPurify.sanitize(html, {
     // KaTeX's MathML wraps the formula in <semantics> with its TeX source in <annotation>.
     ADD_TAGS: ["semantics", "annotation"],
     ADD_ATTR: ["encoding", "target", "rel"],

@@ -93,11 +93,32 @@ export function protectMath(md: string): { text: string; math: MathPiece[] } {
   return { text: out, math };
 }
 
-/** Puts typeset math back in place of the placeholders. */
-export function restoreMath(html: string, math: MathPiece[], typeset: (m: MathPiece) => string): string {
-  return html.replace(PLACEHOLDER_RE, (whole, d: string) => {
+/**
+ * A text node's text cut at its formula placeholders: strings, and the indices of the formulas that
+ * go between them. Each formula goes in once (`used` holds those placed already), and only one of
+ * `count`: a placeholder the author typed (or made up from entities or comments) for a formula that
+ * is not theirs, or for one placed already, stays text, so a text cannot typeset a formula twice.
+ */
+export function splitPlaceholders(text: string, count: number, used: Set<number>): (string | number)[] {
+  const out: (string | number)[] = [];
+  let last = 0;
+  for (const m of text.matchAll(PLACEHOLDER_RE)) {
+    const i = Number(m[1]);
+    if (!(i < count) || used.has(i)) continue;
+    used.add(i);
+    if (m.index > last) out.push(text.slice(last, m.index));
+    out.push(i);
+    last = m.index + m[0].length;
+  }
+  if (last < text.length) out.push(text.slice(last));
+  return out;
+}
+
+/** `text` with every placeholder replaced by its formula's TeX source (for attributes: a link's title). */
+export function placeholdersAsSource(text: string, math: readonly MathPiece[]): string {
+  return text.replace(PLACEHOLDER_RE, (whole, d: string) => {
     const m = math[Number(d)];
-    return m ? typeset(m) : whole;
+    return m ? (m.display ? `$$${m.tex}$$` : `$${m.tex}$`) : whole;
   });
 }
 
@@ -107,16 +128,15 @@ const marked = new Marked({ gfm: true, breaks: false, async: false });
 export interface MarkdownParts {
   html: string;
   math: MathPiece[];
+  /**
+   * Each formula typeset (typeset.ts), when that was done off the page's thread with the parse (a
+   * lesson pack's text: markdownWorker.ts); absent, the page typesets them.
+   */
+  typeset?: string[];
 }
 
 /** Markdown → HTML with the math still as placeholders (to sanitize before the math goes back in). */
 export function markdownParts(md: string): MarkdownParts {
   const { text, math } = protectMath(md);
   return { html: marked.parse(text, { async: false }) as string, math };
-}
-
-/** Markdown → HTML with math placeholders typeset; the result must still be sanitized. */
-export function markdownToHtml(md: string, typeset: (m: MathPiece) => string): string {
-  const { html, math } = markdownParts(md);
-  return restoreMath(html, math, typeset);
 }

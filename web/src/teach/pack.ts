@@ -23,11 +23,11 @@ export const PACK_LIMITS = {
   metaBytes: 64 * 1024,
   /** lesson.md, bytes. */
   textBytes: 256 * 1024,
-  /** lesson.md's parse, ms (off the page's thread: markdownOffThread.ts). */
+  /** lesson.md's parse and its formulas' typesetting, ms (off the page's thread: markdownOffThread.ts). */
   markdownMs: 3_000,
-  /** Formulas ($…$, $$…$$) in a lesson text: KaTeX typesets them on the page's thread (≈ 0.3 ms each). */
+  /** Formulas ($…$, $$…$$) in a lesson text (KaTeX typesets them with the parse, ≈ 0.3 ms each). */
   formulasPerLesson: 2_000,
-  /** A lesson text's HTML, characters (what the page sanitizes and shows). */
+  /** A lesson text's HTML with its formulas typeset, characters (what the page sanitizes and shows). */
   htmlChars: 2 * 1024 * 1024,
   /** Other scenes (lesson.json "scenes") per lesson. */
   scenesPerLesson: 8,
@@ -296,10 +296,11 @@ export interface PackOptions {
   pageHref: string;
   limits?: Partial<PackLimits>;
   /**
-   * Parses a lesson text, rejecting with the reason after `deadlineMs`. The page's runs in a worker
-   * (markdownOffThread.ts), so a slow text cannot freeze it; by default (tests, tools) in place.
+   * Parses a lesson text (and typesets up to `maxFormulas` formulas), rejecting with the reason
+   * after `deadlineMs`. The page's runs in a worker (markdownOffThread.ts), so a slow text cannot
+   * freeze it; by default (tests, tools) in place, leaving the typesetting to the page.
    */
-  markdown?: (md: string, deadlineMs: number) => Promise<MarkdownParts>;
+  markdown?: (md: string, deadlineMs: number, maxFormulas: number) => Promise<MarkdownParts>;
 }
 
 const parseInPlace = async (md: string): Promise<MarkdownParts> => markdownParts(md);
@@ -406,7 +407,7 @@ async function loadLesson(
   indexUrl: string,
   get: (url: string, max: number) => Promise<Uint8Array>,
   L: PackLimits,
-  parse: (md: string, deadlineMs: number) => Promise<MarkdownParts>,
+  parse: (md: string, deadlineMs: number, maxFormulas: number) => Promise<MarkdownParts>,
 ): Promise<{ lesson: Lesson; notes: string[] } | { folder: string; error: string[] }> {
   const base = new URL(`${folder}/`, packBase).href;
   const where = folder;
@@ -483,7 +484,7 @@ async function loadLesson(
   let parsed: MarkdownParts | undefined;
   if (markdown !== null) {
     try {
-      parsed = await parse(markdown, L.markdownMs);
+      parsed = await parse(markdown, L.markdownMs, L.formulasPerLesson);
     } catch (e) {
       return { folder, error: [`${where}/lesson.md: ${(e as Error).message}`] };
     }
@@ -491,9 +492,12 @@ async function loadLesson(
       errors.push(
         `${where}/lesson.md: ${parsed.math.length.toLocaleString("en")} formulas; at most ${L.formulasPerLesson.toLocaleString("en")} are typeset in a lesson text`,
       );
-    if (parsed.html.length > L.htmlChars)
+    // the formulas' HTML counts too, when it was typeset with the parse (KaTeX's output of one
+    // formula can be a hundred times its TeX)
+    const chars = parsed.html.length + (parsed.typeset ?? []).reduce((n, h) => n + h.length, 0);
+    if (chars > L.htmlChars)
       errors.push(
-        `${where}/lesson.md: its HTML is ${parsed.html.length.toLocaleString("en")} characters; at most ${L.htmlChars.toLocaleString("en")} are shown`,
+        `${where}/lesson.md: its HTML${parsed.typeset ? ", with the formulas typeset," : ""} is ${chars.toLocaleString("en")} characters; at most ${L.htmlChars.toLocaleString("en")} are shown`,
       );
     if (errors.length) return { folder, error: errors };
   }
