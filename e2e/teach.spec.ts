@@ -3,6 +3,7 @@
 import { readFileSync } from "node:fs";
 import { createServer, type Server } from "node:http";
 import { join } from "node:path";
+import { deflateRawSync } from "node:zlib";
 import type { Page } from "@playwright/test";
 import { PNG } from "pngjs";
 import { expect, test, treeNodes, waitRendered, waitTree } from "./fixtures";
@@ -559,7 +560,8 @@ test("presenter mode: a clicker steps whatever was clicked last; B blacks out; E
   expect(await layoutBottom()).toBeCloseTo(bottom, 0);
   await page.keyboard.press("PageDown");
   await expect(stepper).toHaveAttribute("data-step", "6");
-  await page.getByTestId("embed-code").focus();
+  // Esc on the box's Close button closes the box, and only that (the stepper's Esc stops stepping)
+  await page.getByTestId("embed-close").focus();
   await page.keyboard.press("Escape");
   await expect(page.getByTestId("embed-box")).toBeHidden();
   await expect(page.getByTestId("copy-embed")).toBeFocused();
@@ -570,6 +572,49 @@ test("presenter mode: a clicker steps whatever was clicked last; B blacks out; E
   await page.locator("#image-stack").focus();
   await page.keyboard.press("ArrowRight");
   await expect(tree).not.toHaveAttribute("data-pixel", pixel ?? "");
+  // Then clicked (it has the focus already, so no focus event says so): the arrows step again.
+  const box = await page.locator("#image").boundingBox();
+  if (!box) throw new Error("no image");
+  const moved = await tree.getAttribute("data-pixel");
+  await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+  await expect(tree).not.toHaveAttribute("data-pixel", moved ?? "");
+  await expect(tree).toHaveAttribute("data-tree-state", "ready");
+  const clicked = await tree.getAttribute("data-pixel");
+  const step = (await stepper.getAttribute("data-step")) ?? "";
+  await page.keyboard.press("ArrowRight");
+  await expect(stepper).not.toHaveAttribute("data-step", step);
+  expect(await tree.getAttribute("data-pixel")).toBe(clicked);
+});
+
+test("presenter keys leave what is not theirs: letters on the lesson list; T where there is no drawer", async ({
+  page,
+}) => {
+  await page.goto("./?lesson=reflection&presenter=1");
+  await waitTree(page, lessonJson("reflection").pixel);
+  // a focused list box takes letters (they pick its options): T does not open the drawer there
+  await page.locator("#lesson-select").focus();
+  await page.keyboard.press("t");
+  await expect(page.locator("body")).not.toHaveClass(/presenter-panels/);
+  await page.keyboard.press("b");
+  await expect(page.getByTestId("presenter-blank")).toHaveCount(0);
+  // below 1000 px there is no drawer: T does nothing, and the stepper's column stays usable
+  await page.goto("./?lesson=reflection&presenter=1");
+  await waitTree(page, lessonJson("reflection").pixel);
+  await page.setViewportSize({ width: 900, height: 700 });
+  await page.keyboard.press("t");
+  await expect(page.locator("body")).not.toHaveClass(/presenter-panels/);
+  expect(await page.locator("#stepper-panel").evaluate((e) => (e as HTMLElement).inert)).toBe(false);
+  // and a window narrowed with the drawer open gives the column back
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.keyboard.press("t");
+  await expect(page.locator("body")).toHaveClass(/presenter-panels/);
+  expect(await page.locator("#stepper-panel").evaluate((e) => (e as HTMLElement).inert)).toBe(true);
+  await page.setViewportSize({ width: 900, height: 700 });
+  await expect
+    .poll(() => page.locator("#stepper-panel").evaluate((e) => (e as HTMLElement).inert))
+    .toBe(false);
+  await page.getByTestId("step-next").click();
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "0");
 });
 
 test("presenter mode stays on, in the URL too, when the lesson changes", async ({ page }) => {
@@ -612,6 +657,21 @@ test("embed: a link's ignored parameters are named, and a clicker's arrows step"
   await expect(stepper).toHaveAttribute("data-step", "2");
   await page.keyboard.press("ArrowLeft");
   await expect(stepper).toHaveAttribute("data-step", "1");
+  // with a modifier the arrows are the browser's (Alt+← is back): not a step
+  await page.keyboard.press("Control+ArrowRight");
+  await expect(stepper).toHaveAttribute("data-step", "1");
+  // a link's #scene= with a smaller camera than the lesson's pixel: the lesson's pixel is named, not
+  // blamed on a pixel= the link does not have
+  const scene = JSON.parse(readFileSync(join(repo, "lessons", "reflection", "scene.json"), "utf8"));
+  scene.camera.width = 160;
+  scene.camera.height = 120;
+  const hash = deflateRawSync(Buffer.from(JSON.stringify(scene))).toString("base64url");
+  await page.goto(`./embed.html?lesson=reflection#scene=${hash}`);
+  await waitRendered(page);
+  await expect(errors).toContainText(
+    `the lesson's pixel ${lessonJson("reflection").pixel.join(",")}: outside the link's scene's 160×120 image`,
+  );
+  await expect(errors).not.toContainText("pixel=");
 });
 
 test("export PNG: the image with its overlay", async ({ page }) => {

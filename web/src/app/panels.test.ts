@@ -55,6 +55,28 @@ describe("SettingsPanel", () => {
     expect(app.view.max_depth).toBeNull();
   });
 
+  it("a value past the core's range is named, not sent to the core", async () => {
+    const { app } = testApp();
+    const e = settingsDom();
+    new SettingsPanel(app, e);
+    await open(app);
+    await settle();
+    e.maxDepth.value = "100";
+    e.minContribution.value = "5";
+    e.maxDepth.dispatchEvent(new Event("change"));
+    expect(e.error.hidden).toBe(false);
+    expect(e.error.textContent).toBe(
+      "max_depth must be a whole number from 0 to 64; min_contribution must be a number from 0 to 1",
+    );
+    expect(app.view.max_depth).toBeNull();
+    expect(app.view.min_contribution).toBeNull();
+    e.maxDepth.value = "64";
+    e.minContribution.value = "1";
+    e.maxDepth.dispatchEvent(new Event("change"));
+    expect(e.error.hidden).toBe(true);
+    expect(app.view.max_depth).toBe(64);
+  });
+
   it("term switches turn terms off, and reset brings the scene's settings back", async () => {
     const { app } = testApp();
     const e = settingsDom();

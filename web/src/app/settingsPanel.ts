@@ -2,6 +2,7 @@
 // switches, as overrides of the scene's own render block (a value equal to the scene's is no
 // override, which keeps links short), with "reset to the scene's settings".
 
+import { inRange, type RangedSetting, rangeText } from "../core/settingRanges";
 import { type OffsetMethod, TERM_NAMES } from "../core/types";
 import { num } from "../inspect/treeText";
 import type { UrlState } from "../lib/urlState";
@@ -18,13 +19,15 @@ export interface SettingsElements {
   error: HTMLElement;
 }
 
-/** A field's number: null when empty, "bad" when not a finite number ≥ 0 (or not whole). */
-export function readNumber(text: string, integer: boolean): number | null | "bad" {
+/**
+ * A field's number: null when empty, "bad" when not a number in the range the core accepts for
+ * `key` (core/settingRanges.ts; the field's own min/max do not stop typing a value past them).
+ */
+export function readNumber(text: string, key: RangedSetting): number | null | "bad" {
   const s = text.trim();
   if (s === "") return null;
   const v = Number(s);
-  if (!Number.isFinite(v) || v < 0 || (integer && !Number.isInteger(v))) return "bad";
-  return v;
+  return inRange(key, v) ? v : "bad";
 }
 
 /** Typing pauses this long (ms) before the settings apply. */
@@ -123,13 +126,13 @@ export class SettingsPanel {
 
   private controlsChanged(): void {
     const { e } = this;
-    const md = readNumber(e.maxDepth.value, true);
-    const mc = readNumber(e.minContribution.value, false);
-    const ep = readNumber(e.epsilon.value, false);
+    const md = readNumber(e.maxDepth.value, "max_depth");
+    const mc = readNumber(e.minContribution.value, "min_contribution");
+    const ep = readNumber(e.epsilon.value, "epsilon");
     const bad: string[] = [];
-    if (md === "bad") bad.push("max_depth must be a whole number ≥ 0");
-    if (mc === "bad") bad.push("min_contribution must be a number ≥ 0");
-    if (ep === "bad") bad.push("epsilon must be a number ≥ 0");
+    if (md === "bad") bad.push(`max_depth must be ${rangeText("max_depth")}`);
+    if (mc === "bad") bad.push(`min_contribution must be ${rangeText("min_contribution")}`);
+    if (ep === "bad") bad.push(`epsilon must be ${rangeText("epsilon")}`);
     if (md === "bad" || mc === "bad" || ep === "bad") {
       e.error.textContent = bad.join("; ");
       e.error.hidden = false;

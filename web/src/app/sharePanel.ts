@@ -112,7 +112,9 @@ export class SharePanel {
     e.embedClose?.addEventListener("click", closeEmbed);
     e.embedBox?.addEventListener("keydown", (ev) => {
       if (ev.key === "Escape") {
+        // the box's Esc closes the box and does nothing else (the stepper's Esc would stop stepping)
         ev.preventDefault();
+        ev.stopPropagation();
         closeEmbed();
       }
     });

@@ -44,6 +44,8 @@ export class Presenter {
   /** The focused element got its focus from a pointer (a click or a tap), not from the keyboard. */
   private pointerFocus = false;
   private pointerDown = false;
+  /** The drawer's layout is there (layout.css: presenter mode's one screen, 1000 px and wider). */
+  private readonly wide = window.matchMedia("(min-width: 1000px)");
   private readonly o: PresenterOptions;
   constructor(o: PresenterOptions) {
     this.o = o;
@@ -53,6 +55,10 @@ export class Presenter {
       "pointerdown",
       (ev) => {
         this.pointerDown = true;
+        // a click on the control that has the focus already leaves it with no focusin to read
+        const focused = document.activeElement;
+        if (focused && focused !== document.body && ev.target instanceof Node && focused.contains(ev.target))
+          this.pointerFocus = true;
         if (this.blank) {
           ev.preventDefault();
           this.setBlank(false);
@@ -74,6 +80,9 @@ export class Presenter {
       },
       true,
     );
+    // below 1000 px there is no drawer (the tree is on the page): the covered column must not stay
+    // inert when the window narrows with the drawer open
+    this.wide.addEventListener("change", () => this.setPanels(this.panels));
     o.button?.addEventListener("click", () => this.set(!this.on));
     o.panelsButton?.addEventListener("click", () => this.setPanels(!this.panels));
     // the one-screen layout needs the header's height (it wraps differently with each lesson title)
@@ -108,7 +117,7 @@ export class Presenter {
   setPanels(shown: boolean, layout = true): void {
     this.panels = shown;
     document.body.classList.toggle("presenter-panels", this.on && shown);
-    if (this.o.covered) this.o.covered.inert = this.on && shown;
+    if (this.o.covered) this.o.covered.inert = this.on && shown && this.wide.matches;
     this.o.panelsButton?.setAttribute("aria-pressed", String(this.on && shown));
     if (layout) this.o.onLayout?.();
   }
@@ -144,7 +153,9 @@ export class Presenter {
       this.setBlank(false);
       return true;
     }
-    if (ev.key === "p" || ev.key === "P") {
+    // a focused list box takes letters (they pick its options), as it takes the arrows
+    const letter = ev.key.length === 1 && !t?.closest("select");
+    if (letter && (ev.key === "p" || ev.key === "P")) {
       this.set(!this.on);
       return true;
     }
@@ -152,11 +163,14 @@ export class Presenter {
     switch (ev.key) {
       case "t":
       case "T":
+        // the drawer exists on a projector's width only (the tree is on the page below it)
+        if (!letter || !this.wide.matches) return false;
         this.setPanels(!this.panels);
         return true;
       case "b":
       case "B":
       case ".":
+        if (!letter) return false;
         this.setBlank(true);
         return true;
       case "Escape":

@@ -198,7 +198,9 @@ document.addEventListener("keydown", (ev) => {
     return;
   }
   // A clicker's Page Down, Space or → / ↓ advances; Page Up or ← / ↑ goes back (as in the app's
-  // presenter mode: nothing in the embed uses the arrows).
+  // presenter mode: nothing in the embed uses the arrows). Alt+← / → are the browser's back and
+  // forward, and stay so.
+  if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
   const k = ev.key;
   if (
     k === "PageDown" ||
@@ -250,7 +252,12 @@ async function start(): Promise<void> {
   imageCanvas.width = cam.width;
   imageCanvas.height = cam.height;
   if (state.pixel && (state.pixel[0] >= cam.width || state.pixel[1] >= cam.height)) {
-    linkProblems.push(`pixel=${state.pixel.join(",")}: outside the ${cam.width}×${cam.height} image`);
+    // the link's own pixel, or the lesson's (a link's #scene= may have a smaller camera)
+    linkProblems.push(
+      parsed.state.pixel !== null
+        ? `pixel=${state.pixel.join(",")}: outside the ${cam.width}×${cam.height} image`
+        : `the lesson's pixel ${state.pixel.join(",")}: outside the link's scene's ${cam.width}×${cam.height} image`,
+    );
     state.pixel = null;
   }
   if (linkProblems.length) showLinkProblems();
