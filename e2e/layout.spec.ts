@@ -85,17 +85,50 @@ for (const [w, h] of [
   });
 }
 
+test("presenter mode at 1280×720: a link's problems box is readable and the image stays on the one screen", async ({
+  page,
+}) => {
+  await page.setViewportSize({ width: 1280, height: 720 });
+  // an unknown lesson and three bad parameters: the box lists them above the image
+  await page.goto("./?lesson=nope&presenter=1&max_depth=99&epsilon=-1&pixel=abc");
+  await waitRendered(page);
+  const errors = page.getByTestId("scene-errors");
+  await expect(errors).toBeVisible();
+  const colours = await errors.evaluate((e) => {
+    const rgb = (c: string) => (c.match(/[\d.]+/g) ?? []).slice(0, 3).map(Number);
+    // relative luminance (WCAG 2)
+    const lum = (c: string) => {
+      const [r, g, b] = rgb(c).map((v) => {
+        const s = v / 255;
+        return s <= 0.03928 ? s / 12.92 : ((s + 0.055) / 1.055) ** 2.4;
+      });
+      return 0.2126 * (r ?? 0) + 0.7152 * (g ?? 0) + 0.0722 * (b ?? 0);
+    };
+    const li = e.querySelector("li") as Element;
+    const a = lum(getComputedStyle(e).backgroundColor);
+    const b = lum(getComputedStyle(li).color);
+    return (Math.max(a, b) + 0.05) / (Math.min(a, b) + 0.05);
+  });
+  expect(colours, "the list's contrast against the box").toBeGreaterThanOrEqual(4.5);
+  const img = await box(page, "#image");
+  const err = await box(page, "#scene-errors");
+  expect(img.y).toBeGreaterThanOrEqual(err.y + err.height);
+  expect(img.y + img.height).toBeLessThanOrEqual(720.5);
+  expect(await page.evaluate(() => document.documentElement.scrollHeight)).toBeLessThanOrEqual(720);
+});
+
 test("presenter mode at 1280×720: every step's formula fits its box, and each step shows its innermost frame", async ({
   page,
 }) => {
   // A clicker cannot scroll: a formula cut at the box's edge, or a call stack below the fold, is lost.
   await page.setViewportSize({ width: 1280, height: 720 });
-  for (const id of ["classroom", "total-internal-reflection"]) {
+  // (epsilon: its shadow ray's "blocked by clay sphere #1" is a long text without a comma)
+  for (const id of ["classroom", "total-internal-reflection", "epsilon"]) {
     await page.goto(`./?lesson=${id}&presenter=1`);
     await waitTree(page, lessonPixel(id));
     await page.locator("body").click({ position: { x: 2, y: 2 } });
     const steps = Number(await page.getByTestId("stepper").getAttribute("data-steps"));
-    expect(steps).toBeGreaterThan(50);
+    expect(steps).toBeGreaterThan(id === "epsilon" ? 5 : 50);
     const bad: string[] = [];
     for (let k = 0; k < steps; k++) {
       await page.keyboard.press("PageDown");

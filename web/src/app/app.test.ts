@@ -73,12 +73,26 @@ describe("App", () => {
   });
 
   it("a link's pixel outside the image is reported and dropped", async () => {
-    const { app } = testApp();
+    const { app } = testApp({ pixel: [500, 10] });
     await open(app, [500, 10]);
     await settle();
     expect(app.view.pixel).toBeNull();
     expect(app.state.problems.url.join()).toContain("pixel=500,10: outside the 320×240 image");
     expect(app.state.treeStatus).toBe("Select a pixel to see its ray tree.");
+  });
+
+  it("a pixel outside a scene edited smaller is said in the tree's place, not blamed on the link", async () => {
+    const { app } = testApp({ pixel: [300, 200] });
+    await open(app, [300, 200]);
+    await settle();
+    expect(app.state.tree?.pixel).toEqual([300, 200]);
+    await app.useScene('{"scene": "test", "camera": {"width": 100, "height": 80}}');
+    await settle();
+    expect(app.view.pixel).toBeNull();
+    expect(app.state.problems.url).toEqual([]);
+    expect(app.state.treeStatus).toBe(
+      "The selected pixel 300,200 is outside this scene's 100×80 image: select a pixel.",
+    );
   });
 
   it("a scene the core refuses lists its diagnostics and shows no tree", async () => {

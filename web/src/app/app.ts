@@ -58,6 +58,8 @@ export class App implements InspectHost, TeachHost, ViewsHost {
   readonly simdPref: ReturnType<typeof simdPreference>;
   /** ?lessons=URL: the lesson pack the page opened (teach/pack.ts); kept in every link. */
   readonly packUrl: string | null;
+  /** The selected pixel is still the link's (pixel=): nothing has been loaded or clicked since. */
+  private linkPixel: boolean;
   readonly workerCount: number;
   /** The main image's workers (two tiles in flight each: the next is queued when one finishes). */
   readonly renderPool: RenderPool;
@@ -83,6 +85,7 @@ export class App implements InspectHost, TeachHost, ViewsHost {
     this.labState = lab.state;
     this.simdPref = simdPreference(o.search);
     this.packUrl = packParam(o.search);
+    this.linkPixel = o.view.pixel !== null;
     this.workerCount = o.view.workers ?? Math.max(1, Math.min(8, navigator.hardwareConcurrency || 2));
     // Factories, not workers: a worker that traps, errors or overruns a deadline is replaced.
     const make = () => this.makeWorker();
@@ -314,12 +317,18 @@ export class App implements InspectHost, TeachHost, ViewsHost {
       });
       return;
     }
-    // A pixel from the link outside this image is reported and dropped before anyone traces it.
+    // A pixel outside this image is dropped before anyone traces it: the link's is reported as a
+    // part of the link that was ignored; another (selected before the scene was edited smaller, or
+    // the lesson's with a link's smaller scene) is said in the tree's place.
     const p = this.view.pixel;
+    const fromLink = this.linkPixel;
+    this.linkPixel = false;
+    let outside: string | null = null;
     if (p && (p[0] >= info.camera.width || p[1] >= info.camera.height)) {
-      this.addUrlProblem(
-        `pixel=${p.join(",")}: outside the ${info.camera.width}×${info.camera.height} image`,
-      );
+      const size = `${info.camera.width}×${info.camera.height}`;
+      if (fromLink) this.addUrlProblem(`pixel=${p.join(",")}: outside the ${size} image`);
+      else
+        outside = `The selected pixel ${p.join(",")} is outside this scene's ${size} image: select a pixel.`;
       this.setView({ pixel: null });
     }
     // The selected pixel's trace is posted before the panels see the scene: the inspection view
@@ -327,7 +336,7 @@ export class App implements InspectHost, TeachHost, ViewsHost {
     // order it was asked (a running tile cannot be interrupted), so the tree comes first.
     if (this.view.pixel) this.retrace({ id, info });
     this.store.update({ scene: { id, info }, sceneState: "ready" });
-    if (!this.view.pixel) this.setTree(null, "Select a pixel to see its ray tree.");
+    if (!this.view.pixel) this.setTree(null, outside ?? "Select a pixel to see its ray tree.");
   }
 
   /** Selects a pixel (clamped to the image) and traces its tree. */

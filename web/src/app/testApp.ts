@@ -71,7 +71,11 @@ export function testApp(
     urlProblems: [],
     makeWorker: () => {
       const w = new FakeTracerWorker({
-        info: () => JSON.stringify(TEST_INFO),
+        // a scene with a camera of its own size answers with that size (a scene edited smaller)
+        info: (json) => {
+          const cam = (JSON.parse(json) as { camera?: { width: number; height: number } }).camera;
+          return JSON.stringify(cam ? { ...TEST_INFO, camera: { ...TEST_INFO.camera, ...cam } } : TEST_INFO);
+        },
         tree: (x, y, options) => JSON.stringify(testTree(x, y, options)),
       });
       workers.push(w);

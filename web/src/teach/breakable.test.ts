@@ -10,6 +10,12 @@ describe("breakable: where a step's formula may wrap", () => {
       "\\text{light 0 blocked,}\\allowbreak\\text{ light 1 behind}",
     );
   });
+  it("a long text without commas breaks at its spaces", () => {
+    expect(breakable("\\Rightarrow\\; \\text{blocked by clay sphere \\#1}")).toBe(
+      "\\Rightarrow\\; \\text{blocked}\\allowbreak\\text{ by}\\allowbreak\\text{ clay}\\allowbreak\\text{ sphere}\\allowbreak\\text{ \\#1}",
+    );
+    expect(breakable("\\text{glass sphere \\#1}")).toBe("\\text{glass sphere \\#1}");
+  });
   it("leaves \\qquad and commands that start with quad alone", () => {
     expect(breakable("a\\qquad b")).toBe("a\\qquad b");
     expect(breakable("a\\quadx")).toBe("a\\quadx");
@@ -18,6 +24,7 @@ describe("breakable: where a step's formula may wrap", () => {
     for (const tex of [
       "I_{diffuse} = k_d \\sum_{i\\ \\text{lit}} I_i,\\quad \\text{not counted: light 0 blocked, light 1 blocked} \\;\\Rightarrow\\; I = 0",
       "t_{\\min} = 5.0263,\\quad \\mathbf P = (0.6791,\\ 0.3465,\\ 1.68)\\quad(\\text{glass sphere \\#1})",
+      "t_{blocker} = 0.0001 < d_{light} = 4.2 \\;\\Rightarrow\\; \\text{blocked by clay sphere \\#1}\\ (\\text{self-hit: shadow acne}),\\ I_{0} \\to 0",
     ])
       expect(() => katex.renderToString(breakable(tex), { throwOnError: true })).not.toThrow();
   });

@@ -86,11 +86,19 @@ export class Presenter {
     o.button?.addEventListener("click", () => this.set(!this.on));
     o.panelsButton?.addEventListener("click", () => this.setPanels(!this.panels));
     // the one-screen layout needs the header's height (it wraps differently with each lesson title)
+    // and the problems box's under it (shown or hidden as the problems come and go)
     const top = document.querySelector<HTMLElement>("header.top");
     if (top)
       new ResizeObserver(() => {
         document.body.style.setProperty("--top-h", `${top.offsetHeight}px`);
       }).observe(top);
+    const problems = document.getElementById("scene-errors");
+    if (problems)
+      new ResizeObserver(() => {
+        const h = problems.hidden ? 0 : problems.getBoundingClientRect().height;
+        const margin = h ? Number.parseFloat(getComputedStyle(problems).marginTop) || 0 : 0;
+        document.body.style.setProperty("--errors-h", `${Math.ceil(h + margin)}px`);
+      }).observe(problems);
     this.set(o.initial, false);
   }
   get enabled(): boolean {

@@ -66,18 +66,26 @@ const LABELS: Record<Action, string> = {
   stop: "✕ Stop",
 };
 
+/** A text's stretch without a comma longer than this (characters) may break at any space. */
+const LONG_TEXT = 24;
+
 /**
  * `tex` with places a line may break added (`\allowbreak`), so a step's formula wraps to the
  * stepper's column instead of running out of it (a projector at 1280×720 gives it ≈ 450 px of
  * 30 px type): after each `\quad` gap, after a vector's commas, and after the commas of a
- * `\text{…}` (KaTeX breaks only between top-level atoms, so a text is split in two there).
+ * `\text{…}` (KaTeX breaks only between top-level atoms, so a text is split in two there), and
+ * after every space of a text's stretch without commas longer than `LONG_TEXT` characters
+ * ("blocked by clay sphere #1" did not fit at 1280×720).
  */
 export function breakable(tex: string): string {
   return tex
-    .replace(
-      /\\text\{([^{}]*)\}/g,
-      (_, body: string) => `\\text{${body.replace(/, /g, ",}\\allowbreak\\text{ ")}}`,
-    )
+    .replace(/\\text\{([^{}]*)\}/g, (_, body: string) => {
+      const cut = "}\\allowbreak\\text{ ";
+      const pieces = body
+        .split(/(?<=,) (?=\S)/)
+        .map((p) => (p.length > LONG_TEXT ? p.replace(/ (?=\S)/g, cut) : p));
+      return `\\text{${pieces.join(cut)}}`;
+    })
     .replace(/\\quad(?![a-zA-Z])\s*/g, "\\quad\\allowbreak ")
     .replace(/,\\ /g, ",\\allowbreak\\ ");
 }
