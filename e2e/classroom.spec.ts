@@ -162,3 +162,20 @@ test("focus mode: the default above 15 rays, F shows all, D filters by depth, th
   await expect(overlay).toHaveAttribute("data-rays", String(n));
   await waitRendered(page);
 });
+
+test("the depth menu lists the tree's depths, and is not offered for a tree of one depth", async ({
+  page,
+}) => {
+  await page.goto("./?lesson=classroom");
+  await waitRendered(page);
+  const menu = page.getByTestId("depth-filter");
+  await expect(menu).toBeVisible();
+  expect((await menu.locator("option").allTextContents())[0]).toBe("all depths");
+  // the shadows lesson's pixel: a primary ray and its shadow rays, all of depth 0 (the menu was an
+  // empty list)
+  await page.goto("./?lesson=shadows");
+  await waitRendered(page);
+  await expect(page.getByTestId("ray-tree")).toHaveAttribute("data-tree-state", "ready");
+  await expect(menu).toBeHidden();
+  await expect(menu.locator("option")).toHaveCount(1);
+});

@@ -117,6 +117,27 @@ test("presenter mode at 1280×720: a link's problems box is readable and the ima
   expect(await page.evaluate(() => document.documentElement.scrollHeight)).toBeLessThanOrEqual(720);
 });
 
+test("presenter mode at 1280×720: the drawer opens on the current ray, and the stepper does not show through", async ({
+  page,
+}) => {
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.goto("./?lesson=classroom&presenter=1&step=40");
+  await waitTree(page, lessonPixel("classroom"));
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "40");
+  await page.keyboard.press("t");
+  await expect(page.locator("#tree-panel")).toBeVisible();
+  const row = await box(page, "#ray-tree li.step-current > .node-row");
+  const panel = await box(page, "#tree-panel");
+  expect(row.y).toBeGreaterThanOrEqual(panel.y);
+  expect(row.y + row.height).toBeLessThanOrEqual(panel.y + panel.height);
+  await expect(page.locator("#stepper-panel")).toHaveCSS("visibility", "hidden");
+  // the clicker still steps under the drawer, and the tree follows
+  await page.keyboard.press("PageDown");
+  await expect(page.getByTestId("stepper")).toHaveAttribute("data-step", "41");
+  await page.keyboard.press("t");
+  await expect(page.locator("#stepper-panel")).toHaveCSS("visibility", "visible");
+});
+
 test("presenter mode at 1280×720: every step's formula fits its box, and each step shows its innermost frame", async ({
   page,
 }) => {

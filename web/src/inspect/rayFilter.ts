@@ -149,7 +149,8 @@ export class RayFilter {
       const max = deepest(this.flat);
       const want = ["", ...Array.from({ length: max }, (_, i) => String(i))];
       const have = [...d.options].map((o) => o.value);
-      if (want.join() !== have.join()) {
+      // (compared as lists: [""] and [] join alike, and a one-depth tree's menu stayed empty)
+      if (want.length !== have.length || want.some((v, i) => v !== have[i])) {
         d.replaceChildren(
           ...want.map((v) => {
             const o = document.createElement("option");
@@ -161,6 +162,8 @@ export class RayFilter {
       }
       const value = this.s.maxDepth === null ? "" : String(this.s.maxDepth);
       if (d.value !== value) d.value = value;
+      // a tree of one depth (or none yet) has no depth to choose: the menu is not offered
+      if (d.hidden !== (max === 0)) d.hidden = max === 0;
     }
   }
 }

@@ -347,22 +347,30 @@ export class Stepper {
       const id = li.dataset.nodeId ?? "";
       li.classList.toggle("step-pending", this.pendingSet?.has(id) ?? false);
       li.classList.toggle("step-current", id === cur);
-      if (id === cur) {
-        // reveal the current node
-        for (let p = li.parentElement?.closest<HTMLElement>("[aria-expanded]"); p; ) {
-          p.setAttribute("aria-expanded", "true");
-          p = p.parentElement?.closest<HTMLElement>("[aria-expanded]");
-        }
-        const row = li.querySelector<HTMLElement>(".node-row");
-        const panel = treeEl.closest<HTMLElement>(".tree-panel");
-        if (row && panel) {
-          const pr = panel.getBoundingClientRect();
-          const r = row.getBoundingClientRect();
-          if (r.top < pr.top || r.bottom > pr.bottom) panel.scrollTop += r.top - pr.top - pr.height / 3;
-        }
-      }
     }
+    this.revealCurrent();
     treeEl.classList.toggle("stepping", this.k !== null);
+  }
+
+  /**
+   * Scrolls the tree's panel to the current step's node, its ancestors expanded. Also for a panel
+   * that was hidden while the steps went on (presenter mode's drawer, T: a hidden panel has no
+   * scroll position to keep up).
+   */
+  revealCurrent(): void {
+    const li = this.opts.treeEl?.querySelector<HTMLElement>(".step-current");
+    if (!li) return;
+    for (let p = li.parentElement?.closest<HTMLElement>("[aria-expanded]"); p; ) {
+      p.setAttribute("aria-expanded", "true");
+      p = p.parentElement?.closest<HTMLElement>("[aria-expanded]");
+    }
+    const row = li.querySelector<HTMLElement>(".node-row");
+    const panel = li.closest<HTMLElement>(".tree-panel");
+    if (row && panel) {
+      const pr = panel.getBoundingClientRect();
+      const r = row.getBoundingClientRect();
+      if (r.top < pr.top || r.bottom > pr.bottom) panel.scrollTop += r.top - pr.top - pr.height / 3;
+    }
   }
 
   private render(): void {

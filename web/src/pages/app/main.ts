@@ -258,6 +258,8 @@ const presenter = new Presenter({
   onLayout: () => {
     image.refit();
     drawOverlays();
+    // the drawer just opened: its tree shows the current ray, wherever the stepper took it meanwhile
+    if (document.body.classList.contains("presenter-panels")) stepper.revealCurrent();
   },
 });
 // The splitter between the image column and the stepper's (layout.css).
