@@ -298,6 +298,10 @@ test.describe("the hostile twin", () => {
     // the question's HTML is text too
     await expect(page.getByTestId("question")).toContainText("<img src=x onerror=alert(2)>");
 
+    // the problems box above the image counts the withheld lessons
+    await expect(page.getByTestId("scene-errors")).toContainText(
+      /The lesson pack “.*”: \d+ of its \d+ lessons withheld \(why: under All lessons\)/,
+    );
     // a link to a withheld lesson says why and shows the default lesson instead
     await openWithPack(page, `${origin}/hostile/`, "&lesson=pack:bad-expect");
     await expect(page.getByTestId("scene-errors")).toContainText(
@@ -341,6 +345,11 @@ test.describe("packs that fail whole", () => {
     await expect(report).toHaveAttribute("data-state", "error");
     await expect(page.getByTestId("pack-status")).toContainText(message);
     await expect(report).toContainText("The built-in lessons are unchanged");
+    // said above the image too (the report is under the lesson list, off a projector's screen)
+    await expect(page.getByTestId("scene-errors")).toContainText(
+      `The lesson pack ${pack} could not be opened: `,
+    );
+    await expect(page.getByTestId("scene-errors")).toContainText(message);
     // the page goes on with the built-in lessons
     await expect(page.getByTestId("lesson-select")).toHaveValue(builtIn[0] as string);
     await expect(page.locator("[data-testid=lesson-select] optgroup")).toHaveCount(0);

@@ -27,6 +27,17 @@ export function packLoading(host: HTMLElement, spec: string): (done: number, tot
   };
 }
 
+/**
+ * The report in one line for the problems box above the image, or null when the pack opened whole:
+ * the report itself is under the lesson list, below the fold (on a projector, off the screen).
+ */
+export function packProblem(r: PackReport): string | null {
+  if (r.error) return `The lesson pack ${r.spec} could not be opened: ${r.error}`;
+  const n = r.withheld.length;
+  if (n === 0) return null;
+  return `The lesson pack “${r.title}”: ${n} of its ${n + r.listed.length} lessons withheld (why: under All lessons)`;
+}
+
 /** Draws the report into `host` (replacing what was there). */
 export function showPackReport(host: HTMLElement, r: PackReport): void {
   const state = r.error ? "error" : r.withheld.length ? "partial" : "ok";

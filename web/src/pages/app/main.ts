@@ -27,7 +27,7 @@ import { type Lesson, loadCatalog } from "../../teach/lessons";
 import { renderLessonHtml } from "../../teach/lessonText";
 import { parseMarkdownOffThread } from "../../teach/markdownOffThread";
 import { openPack } from "../../teach/packCheck";
-import { packLoading, showPackReport } from "../../teach/packReport";
+import { packLoading, packProblem, showPackReport } from "../../teach/packReport";
 import { Presenter } from "../../teach/presenter";
 import { Stepper } from "../../teach/stepper";
 import { followTree } from "../../teach/stepperBinding";
@@ -59,6 +59,8 @@ if (app.packUrl) {
     tracer: () => new RenderPool({ size: 1, make: () => app.makeWorker() }),
   });
   showPackReport(packReportEl, report);
+  const problem = packProblem(report);
+  if (problem) app.catalog.problems.push(problem);
 }
 store.watch(
   (s) => s.view,
