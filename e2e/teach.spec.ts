@@ -489,9 +489,17 @@ test("presenter mode: toggle and presenter=1, one key advances the stepper", asy
   expect(await page.locator("#image").evaluate((c) => getComputedStyle(c).filter)).toContain("brightness");
   await waitRendered(page);
   await page.screenshot({ path: "test-results/presenter.png" });
+  // the buttons' titles name presenter mode's keys (B blacks the screen out there, Esc keeps the step)
+  await expect(page.getByTestId("step-back")).toHaveAttribute("title", "step back (comma, Page Up or ←)");
+  await expect(page.getByTestId("step-stop")).toHaveAttribute("title", /no key in presenter mode/);
   await page.getByTestId("presenter-toggle").click();
   await expect(page.locator("body")).not.toHaveClass(/presenter/);
   expect(page.url()).not.toContain("presenter=");
+  await expect(page.getByTestId("step-back")).toHaveAttribute("title", "step back (B)");
+  await expect(page.getByTestId("step-stop")).toHaveAttribute(
+    "title",
+    "stop stepping (show the whole tree) (Escape)",
+  );
 });
 
 test("presenter mode: a clicker steps whatever was clicked last; B blacks out; Esc keeps the step", async ({

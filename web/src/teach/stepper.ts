@@ -56,6 +56,16 @@ export const PAGE_KEYS: readonly [string[], string][] = [
 
 type Action = "next" | "back" | "over" | "out" | "end" | "restart" | "stop";
 
+/**
+ * The keys a button's title names in presenter mode, where they differ (presenter.ts: B and "."
+ * black the screen out, Esc keeps the step); a clicker's keys step there too.
+ */
+const PRESENTER_KEYS: Partial<Record<Action, string>> = {
+  next: "N, Page Down, → or Space",
+  back: "comma, Page Up or ←",
+  stop: "no key in presenter mode: Esc there keeps the step",
+};
+
 const LABELS: Record<Action, string> = {
   restart: "« Restart",
   back: "◀ Back",
@@ -138,6 +148,7 @@ export class Stepper {
         ? (LABELS[a].split(" ").find((w) => /[^\w]/.test(w)) ?? LABELS[a])
         : LABELS[a];
       b.title = `${sc?.[2] ?? a} (${sc?.[1] ?? ""})`;
+      b.dataset.keys = sc?.[1] ?? "";
       b.setAttribute("aria-label", `${sc?.[2] ?? a}`);
       if (sc) b.setAttribute("aria-keyshortcuts", sc[1]);
       b.addEventListener("click", () => this.act(a));
@@ -350,6 +361,14 @@ export class Stepper {
     }
     this.revealCurrent();
     treeEl.classList.toggle("stepping", this.k !== null);
+  }
+
+  /** The buttons' titles name presenter mode's keys (`on`) or the page's. */
+  presenterKeys(on: boolean): void {
+    for (const [a, b] of this.buttons) {
+      const what = SHORTCUTS.find((s) => s[0] === a)?.[2] ?? a;
+      b.title = `${what} (${(on && PRESENTER_KEYS[a]) || b.dataset.keys})`;
+    }
   }
 
   /**

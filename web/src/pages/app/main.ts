@@ -252,7 +252,10 @@ const sceneFor = (l: Lesson) =>
 const presenter = new Presenter({
   button: document.getElementById("presenter-toggle") as HTMLButtonElement | null,
   initial: app.view.presenter,
-  onToggle: (on) => app.setView({ presenter: on }),
+  onToggle: (on) => {
+    app.setView({ presenter: on });
+    stepper.presenterKeys(on);
+  },
   advance: () => stepper.act("next"),
   back: () => stepper.act("back"),
   panelsButton: document.getElementById("presenter-panels") as HTMLButtonElement | null,
@@ -264,6 +267,7 @@ const presenter = new Presenter({
     if (document.body.classList.contains("presenter-panels")) stepper.revealCurrent();
   },
 });
+stepper.presenterKeys(presenter.enabled);
 // The splitter between the image column and the stepper's (layout.css).
 const layoutGrid = document.querySelector<HTMLElement>("main.layout");
 if (layoutGrid)
