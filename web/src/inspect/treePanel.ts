@@ -169,38 +169,45 @@ export class TreePanel {
       list.push(f);
       byParent.set(f.parentId, list);
     }
+    // The tree is built, collapsed and arranged before it is attached: on the page, every node
+    // moved or changed costs a relayout's worth of bookkeeping (a 7,000-node tree of max_depth 64
+    // held the page for 1.8 s, most of it arrange() moving nodes that were in order already).
     const root = st.flat[0];
-    if (root) {
-      const li = this.item(t, root, byParent);
-      li.tabIndex = 0;
-      treeEl.append(li);
-    }
+    const top = root ? this.item(t, root, byParent) : null;
+    if (top) top.tabIndex = 0;
     if (st.treeTrace) {
       treeEl.dataset.options = st.treeTrace.options;
       treeEl.dataset.traceMs = String(st.treeTrace.ms);
     }
     treeEl.dataset.pixel = `${t.pixel[0]},${t.pixel[1]}`;
     const level = collapseLevel(st.flat);
-    if (level !== null) {
-      for (const li of treeEl.querySelectorAll<HTMLLIElement>("li[aria-expanded]"))
+    if (level !== null && top) {
+      for (const li of top.querySelectorAll<HTMLLIElement>("li[aria-expanded]"))
         if (Number(li.getAttribute("aria-level")) >= level) li.setAttribute("aria-expanded", "false");
       treeEl.dataset.collapsedFrom = String(level);
     } else delete treeEl.dataset.collapsedFrom;
-    this.arrange();
+    if (top) {
+      this.arrange(top);
+      treeEl.append(top);
+    }
     this.details("0");
   }
 
-  /** Applies "sort by contribution" and "hide rays below x %" to the built tree. */
-  private arrange(): void {
+  /**
+   * Applies "sort by contribution" and "hide rays below x %" to the tree (`top`: its root item,
+   * before it is attached; by default the tree on the page). Only the lists out of order move.
+   */
+  private arrange(top: HTMLElement | null = this.e.tree.querySelector<HTMLElement>(":scope > li")): void {
     const sort = this.sortBox.checked;
     const below = Math.max(0, Number(this.hideBelow.value) || 0) / 100;
     const share = (li: Element) => Number((li as HTMLElement).dataset.contribution ?? 0);
     const index = (li: Element) => Number((li as HTMLElement).dataset.nodeId?.split(".").pop() ?? 0);
-    for (const ul of this.e.tree.querySelectorAll<HTMLUListElement>("ul[role=group]")) {
-      const items = [...ul.children];
-      items.sort((a, b) => (sort ? share(b) - share(a) || index(a) - index(b) : index(a) - index(b)));
-      ul.append(...items);
-    }
+    if (top)
+      for (const ul of top.querySelectorAll<HTMLUListElement>("ul[role=group]")) {
+        const items = [...ul.children];
+        items.sort((a, b) => (sort ? share(b) - share(a) || index(a) - index(b) : index(a) - index(b)));
+        if (items.some((li, i) => ul.children[i] !== li)) ul.append(...items);
+      }
     // A ray is hidden when it and every ray below it contribute less than the threshold.
     const largest = (li: HTMLElement): number => {
       let m = share(li);
@@ -208,8 +215,7 @@ export class TreePanel {
       li.hidden = li.dataset.nodeId !== "0" && below > 0 && m < below;
       return m;
     };
-    const root = this.e.tree.querySelector<HTMLElement>(":scope > li");
-    if (root) largest(root);
+    if (top) largest(top);
     this.e.tree.dataset.sort = sort ? "contribution" : "tree";
     this.e.tree.dataset.hideBelow = String(below);
   }
