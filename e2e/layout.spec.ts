@@ -138,6 +138,20 @@ test("presenter mode at 1280×720: the drawer opens on the current ray, and the 
   await expect(page.locator("#stepper-panel")).toHaveCSS("visibility", "visible");
 });
 
+test("presenter mode at 1280×720: a whole-image view keeps the image large (its legend only)", async ({
+  page,
+}) => {
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.goto("./?lesson=stopping&view=depth&presenter=1");
+  await waitRendered(page);
+  await expect(page.getByTestId("view-legend")).toBeVisible();
+  await expect(page.getByTestId("view-histogram")).toBeHidden();
+  // 315 px (44 % of the height) with the histogram and the totals
+  const img = await box(page, "#image");
+  expect(img.height).toBeGreaterThanOrEqual(0.55 * 720);
+  expect(img.y + img.height).toBeLessThanOrEqual(720.5);
+});
+
 test("presenter mode at 1280×720: every step's formula fits its box, and each step shows its innermost frame", async ({
   page,
 }) => {
