@@ -269,6 +269,15 @@ for (const [name, w, h] of [
       // a finger's tap targets: the tree's expand arrows at least 32 px
       const twisty = await box(page, "#tree-panel .twisty:not([hidden])");
       expect(Math.min(twisty.width, twisty.height), "the tree's expand arrow").toBeGreaterThanOrEqual(32);
+      // and the folding headings
+      const summaries = await page
+        .locator("summary:visible")
+        .evaluateAll((ss) =>
+          ss.map((e) => [e.textContent?.trim().slice(0, 30), e.getBoundingClientRect().height]),
+        );
+      expect(summaries.length).toBeGreaterThan(2);
+      for (const [what, height] of summaries)
+        expect(height, `the heading ${what}`).toBeGreaterThanOrEqual(32);
       // a presenter=1 link opened here keeps the page's width (presenter mode's one screen is a projector's)
       await page.goto("./?lesson=classroom&presenter=1");
       await waitTree(page, lessonPixel("classroom"));

@@ -652,7 +652,11 @@ test("embed: a link's ignored parameters are named, and a clicker's arrows step"
   expect(e.y).toBeGreaterThanOrEqual(link.y + link.height - 1);
   await page.goto("./embed.html?lesson=reflection&pixel=9999,9999");
   await waitRendered(page);
-  await expect(errors).toContainText("pixel=9999,9999: outside the");
+  await expect(errors).toContainText(
+    `pixel=9999,9999: outside the 400×300 image; showing the lesson's pixel ${lessonJson("reflection").pixel.join(",")}`,
+  );
+  // the link in the address bar (and the "Open in Ray Tree Lab" link) no longer carries it
+  expect(page.url()).not.toContain("9999");
   // the lesson's own pixel, stepped with the arrow keys
   await page.goto("./embed.html?lesson=reflection&step=0");
   await waitRendered(page);

@@ -72,13 +72,15 @@ describe("App", () => {
     expect(app.view.pixel).toEqual([319, 0]);
   });
 
-  it("a link's pixel outside the image is reported and dropped", async () => {
+  it("a link's pixel outside the image is reported and falls back to the lesson's", async () => {
     const { app } = testApp({ pixel: [500, 10] });
     await open(app, [500, 10]);
     await settle();
-    expect(app.view.pixel).toBeNull();
-    expect(app.state.problems.url.join()).toContain("pixel=500,10: outside the 320×240 image");
-    expect(app.state.treeStatus).toBe("Select a pixel to see its ray tree.");
+    expect(app.view.pixel).toEqual([230, 150]);
+    expect(app.state.problems.url.join()).toContain(
+      "pixel=500,10: outside the 320×240 image; showing the lesson's pixel 230,150",
+    );
+    expect(app.state.tree?.pixel).toEqual([230, 150]);
   });
 
   it("a pixel outside a scene edited smaller is said in the tree's place, not blamed on the link", async () => {

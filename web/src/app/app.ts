@@ -324,12 +324,19 @@ export class App implements InspectHost, TeachHost, ViewsHost {
     const fromLink = this.linkPixel;
     this.linkPixel = false;
     let outside: string | null = null;
-    if (p && (p[0] >= info.camera.width || p[1] >= info.camera.height)) {
+    const inside = (q: readonly [number, number]) => q[0] < info.camera.width && q[1] < info.camera.height;
+    if (p && !inside(p)) {
       const size = `${info.camera.width}×${info.camera.height}`;
-      if (fromLink) this.addUrlProblem(`pixel=${p.join(",")}: outside the ${size} image`);
+      // the link's pixel falls back to the lesson's, as a pixel= that does not parse does
+      const lessonPixel = this.state.lesson?.pixel ?? null;
+      const fallback = fromLink && lessonPixel && inside(lessonPixel) ? lessonPixel : null;
+      if (fromLink)
+        this.addUrlProblem(
+          `pixel=${p.join(",")}: outside the ${size} image${fallback ? `; showing the lesson's pixel ${fallback.join(",")}` : ""}`,
+        );
       else
         outside = `The selected pixel ${p.join(",")} is outside this scene's ${size} image: select a pixel.`;
-      this.setView({ pixel: null });
+      this.setView({ pixel: fallback ? [fallback[0], fallback[1]] : null });
     }
     // The selected pixel's trace is posted before the panels see the scene: the inspection view
     // starts its first frame on the same click worker when they do, and a worker answers in the

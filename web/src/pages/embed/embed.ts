@@ -251,14 +251,20 @@ async function start(): Promise<void> {
   const cam = info.camera;
   imageCanvas.width = cam.width;
   imageCanvas.height = cam.height;
-  if (state.pixel && (state.pixel[0] >= cam.width || state.pixel[1] >= cam.height)) {
-    // the link's own pixel, or the lesson's (a link's #scene= may have a smaller camera)
+  const inside = (q: readonly number[]) => (q[0] ?? 0) < cam.width && (q[1] ?? 0) < cam.height;
+  if (state.pixel && !inside(state.pixel)) {
+    // the link's own pixel (it falls back to the lesson's, as one that does not parse does), or
+    // the lesson's (a link's #scene= may have a smaller camera)
+    const size = `${cam.width}×${cam.height}`;
+    const fallback =
+      parsed.state.pixel !== null && lesson.pixel && inside(lesson.pixel) ? lesson.pixel : null;
     linkProblems.push(
       parsed.state.pixel !== null
-        ? `pixel=${state.pixel.join(",")}: outside the ${cam.width}×${cam.height} image`
-        : `the lesson's pixel ${state.pixel.join(",")}: outside the link's scene's ${cam.width}×${cam.height} image`,
+        ? `pixel=${state.pixel.join(",")}: outside the ${size} image${fallback ? `; showing the lesson's pixel ${fallback.join(",")}` : ""}`
+        : `the lesson's pixel ${state.pixel.join(",")}: outside the link's scene's ${size} image`,
     );
-    state.pixel = null;
+    state.pixel = fallback ? [fallback[0], fallback[1]] : null;
+    writeUrl();
   }
   if (linkProblems.length) showLinkProblems();
   renderFrame(
