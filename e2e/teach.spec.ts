@@ -185,6 +185,10 @@ test("lesson formulas go back each once, into text outside code, never into an a
       // a formula in a link's title or an attribute: its source there (KaTeX's HTML would break out)
       const attrs = render('[a](https://example.com "see $x_1$") and <abbr title="$y$">y</abbr>');
       const code = render(`$z$ and \`${P}\``);
+      // a formula in an indented code block or an author's <code>: its source, as written
+      const inCode = render("    indented $x^2$ code\n\nand <code>$y$</code>");
+      // a typed placeholder before the real formula does not take its place
+      const first = render(`${P} then $a$`);
       // a pack's formulas typeset with its parse, used as they came and sanitized again
       const packed = render("not shown: the pack's parse is", {
         pack: { title: "p", url: "https://example.com/p/index.json" },
@@ -192,7 +196,8 @@ test("lesson formulas go back each once, into text outside code, never into an a
         base: "https://example.com/p/l/",
         images: {},
         parsed: {
-          html: `<p>${P}</p>`,
+          html: "<p>KATEXMATHTP0X</p>",
+          tag: "T",
           math: [{ tex: "q", display: false }],
           typeset: ["<b>Q</b><script>window.pwned=3</script>"],
         },
@@ -203,6 +208,8 @@ test("lesson formulas go back each once, into text outside code, never into an a
         abbr: attrs.querySelector("abbr")?.getAttribute("title"),
         attrsKatex: count(attrs),
         code: [count(code), code.querySelector("code")?.textContent],
+        inCode: [count(inCode), [...inCode.querySelectorAll("code")].map((c) => c.textContent)],
+        first: [count(first), first.textContent?.startsWith(P)],
         packed: packed.innerHTML,
       };
     },
@@ -213,6 +220,8 @@ test("lesson formulas go back each once, into text outside code, never into an a
   expect(shown.abbr).toBe("$y$");
   expect(shown.attrsKatex).toBe(0);
   expect(shown.code).toEqual([1, P]);
+  expect(shown.inCode).toEqual([0, ["indented $x^2$ code\n", "$y$"]]);
+  expect(shown.first).toEqual([1, true]);
   expect(shown.packed).toMatch(/^<p><b>Q<\/b><\/p>\s*$/);
 });
 

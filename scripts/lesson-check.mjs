@@ -188,7 +188,7 @@ function checkLesson(dir, folder, label) {
     const left = protectMath(md).text.replace(/^(```|~~~)[\s\S]*?^\1/gm, "").replace(/`+[^`]*`+/g, "").replace(/\\\$/g, "");
     const stray = left.indexOf("$");
     if (stray >= 0) {
-      const near = left.slice(Math.max(0, stray - 30), stray + 30).replace(/KATEXMATHPLACEHOLDER\d+X/g, "…").replace(/\s+/g, " ").trim();
+      const near = left.slice(Math.max(0, stray - 30), stray + 30).replace(/KATEXMATH[A-Z]*P\d+X/g, "…").replace(/\s+/g, " ").trim();
       say(`${where}/lesson.md: a $ is shown as text, near "${near}" — inline math may not start or end with a space ($x = $ is not a formula)`, true);
     }
     const srcs = imageSourcesOf(parts.html);

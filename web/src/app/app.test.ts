@@ -83,6 +83,16 @@ describe("App", () => {
     expect(app.state.tree?.pixel).toEqual([230, 150]);
   });
 
+  it("an epsilon-lab preset's link: the pixel falls back to the preset's own", async () => {
+    const { app } = testApp({ pixel: [500, 10] });
+    await app.useScene('{"scene": "preset"}', { preset: { title: "p", summary: "" } }, [12, 34]);
+    await settle();
+    expect(app.view.pixel).toEqual([12, 34]);
+    expect(app.state.problems.url.join()).toContain(
+      "pixel=500,10: outside the 320×240 image; showing the scene's pixel 12,34",
+    );
+  });
+
   it("a pixel outside a scene edited smaller is said in the tree's place, not blamed on the link", async () => {
     const { app } = testApp({ pixel: [300, 200] });
     await open(app, [300, 200]);

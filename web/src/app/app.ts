@@ -58,8 +58,10 @@ export class App implements InspectHost, TeachHost, ViewsHost {
   readonly simdPref: ReturnType<typeof simdPreference>;
   /** ?lessons=URL: the lesson pack the page opened (teach/pack.ts); kept in every link. */
   readonly packUrl: string | null;
-  /** The selected pixel is still the link's (pixel=): nothing has been loaded or clicked since. */
+  /** The selected pixel is the link's (pixel=): no scene has been loaded since the page opened. */
   private linkPixel: boolean;
+  /** The pixel the scene on show comes with: its lesson's, or its epsilon-lab preset's. */
+  private ownPixel: readonly [number, number] | null = null;
   readonly workerCount: number;
   /** The main image's workers (two tiles in flight each: the next is queued when one finishes). */
   readonly renderPool: RenderPool;
@@ -260,6 +262,7 @@ export class App implements InspectHost, TeachHost, ViewsHost {
       return;
     }
     const sceneJson = sceneFor(l);
+    this.ownPixel = l.pixel;
     this.store.update({
       view: withLessonSettings({ ...view, pixel }, l.meta?.settings),
       lesson: l,
@@ -272,8 +275,13 @@ export class App implements InspectHost, TeachHost, ViewsHost {
   }
 
   /** Uses `text` as the scene (an edit, or a preset's) and loads it. */
-  async useScene(text: string, patch: Partial<AppState> = {}): Promise<void> {
+  async useScene(
+    text: string,
+    patch: Partial<AppState> = {},
+    ownPixel?: readonly [number, number] | null,
+  ): Promise<void> {
     const lesson = patch.lesson !== undefined ? patch.lesson : this.state.lesson;
+    if (ownPixel !== undefined) this.ownPixel = ownPixel;
     this.store.update({
       preset: null,
       ...patch,
@@ -286,6 +294,9 @@ export class App implements InspectHost, TeachHost, ViewsHost {
   /** Loads the scene text into every worker; the panels follow `scene` and `sceneState`. */
   private async loadScene(text: string): Promise<void> {
     const id = ++this.sceneSeq;
+    // only the first scene's pixel is the link's (whether that load succeeds, fails or is overtaken)
+    const fromLink = this.linkPixel;
+    this.linkPixel = false;
     this.traceSeq++;
     this.renderPool.cancel();
     this.inspector.cancel();
@@ -321,18 +332,17 @@ export class App implements InspectHost, TeachHost, ViewsHost {
     // part of the link that was ignored; another (selected before the scene was edited smaller, or
     // the lesson's with a link's smaller scene) is said in the tree's place.
     const p = this.view.pixel;
-    const fromLink = this.linkPixel;
-    this.linkPixel = false;
     let outside: string | null = null;
     const inside = (q: readonly [number, number]) => q[0] < info.camera.width && q[1] < info.camera.height;
     if (p && !inside(p)) {
       const size = `${info.camera.width}×${info.camera.height}`;
-      // the link's pixel falls back to the lesson's, as a pixel= that does not parse does
-      const lessonPixel = this.state.lesson?.pixel ?? null;
-      const fallback = fromLink && lessonPixel && inside(lessonPixel) ? lessonPixel : null;
+      // the link's pixel falls back to the scene's own (the lesson's, or an epsilon-lab preset's), as
+      // a pixel= that does not parse does
+      const own = this.ownPixel;
+      const fallback = fromLink && own && inside(own) ? own : null;
       if (fromLink)
         this.addUrlProblem(
-          `pixel=${p.join(",")}: outside the ${size} image${fallback ? `; showing the lesson's pixel ${fallback.join(",")}` : ""}`,
+          `pixel=${p.join(",")}: outside the ${size} image${fallback ? `; showing the ${this.state.preset ? "scene's" : "lesson's"} pixel ${fallback.join(",")}` : ""}`,
         );
       else
         outside = `The selected pixel ${p.join(",")} is outside this scene's ${size} image: select a pixel.`;

@@ -38,13 +38,17 @@ export function labsHost(app: App, e: LabsHostElements, setEditorText: (text: st
         if (p.settings.min_contribution !== undefined) view.min_contribution = p.settings.min_contribution;
       }
       setEditorText(p.sceneJson);
-      await app.useScene(p.sceneJson, {
-        view,
-        lesson: l,
-        customScene: false,
-        preset: { title: p.title, summary: p.summary },
-        scene: null,
-      });
+      await app.useScene(
+        p.sceneJson,
+        {
+          view,
+          lesson: l,
+          customScene: false,
+          preset: { title: p.title, summary: p.summary },
+          scene: null,
+        },
+        p.pixel,
+      );
     },
     writeUrl: () => app.writeUrl(),
     imageStack: e.imageStack,

@@ -9,7 +9,7 @@
 //     pack was loaded (pack.ts) and inlined as data: URLs — any other image is replaced by a note;
 //  2. the formulas are typeset by KaTeX from their TeX (trust: false, so no \href, \url or HTML
 //     extensions; a pack's off the page's thread, with its parse) into the placeholders that are
-//     text outside code, each formula once (placeMath); a placeholder in an attribute becomes the
+//     text outside code, each formula once (placeMath); a placeholder in code or an attribute becomes the
 //     formula's TeX source;
 //  3. the whole is sanitized again with KaTeX's needs (its classes, inline styles and MathML).
 import DOMPurify from "dompurify";
@@ -154,19 +154,24 @@ const MATH_MARK = /<span data-lesson-math="(\d+)"><\/span>/g;
 
 /**
  * Marks where each formula goes: a placeholder in a text node outside code becomes an empty
- * `<span data-lesson-math=i>` (filled in by renderLessonHtml), each formula once; one in an
- * attribute (a link's title) becomes the formula's source. Markdown may put a formula's
+ * `<span data-lesson-math=i>` (filled in by renderLessonHtml), each formula once; one in code or
+ * in an attribute (a link's title) becomes the formula's source. Markdown may put a formula's
  * placeholder in an attribute, and KaTeX's HTML pasted there would break out of it.
  */
-function placeMath(root: DocumentFragment, math: readonly MathPiece[]): void {
+function placeMath(root: DocumentFragment, math: readonly MathPiece[], tag: string): void {
   if (math.length === 0) return;
   const used = new Set<number>();
   const walker = document.createTreeWalker(root, NodeFilter.SHOW_TEXT);
   const texts: Text[] = [];
   for (let n = walker.nextNode(); n; n = walker.nextNode()) texts.push(n as Text);
   for (const t of texts) {
-    if (t.parentElement?.closest("code, pre")) continue;
-    const parts = splitPlaceholders(t.data, math.length, used);
+    // an indented code block or an author's <code>: the formula's source, as the author wrote it
+    if (t.parentElement?.closest("code, pre")) {
+      const v = placeholdersAsSource(t.data, tag, math);
+      if (v !== t.data) t.data = v;
+      continue;
+    }
+    const parts = splitPlaceholders(t.data, tag, math.length, used);
     if (!parts.some((p) => typeof p === "number")) continue;
     t.replaceWith(
       ...parts.map((p) => {
@@ -179,7 +184,7 @@ function placeMath(root: DocumentFragment, math: readonly MathPiece[]): void {
   }
   for (const el of root.querySelectorAll("*")) {
     for (const a of [...el.attributes]) {
-      const v = placeholdersAsSource(a.value, math);
+      const v = placeholdersAsSource(a.value, tag, math);
       if (v !== a.value) el.setAttribute(a.name, v);
     }
   }
@@ -198,7 +203,7 @@ export function renderLessonHtml(md: string, source?: LessonSource): string {
     return p.outerHTML;
   }
   // a pack's text was parsed when the pack loaded, off the page's thread and within its limits
-  const { html: raw, math } = source?.parsed ?? markdownParts(md);
+  const { html: raw, math, tag } = source?.parsed ?? markdownParts(md);
   let frag: DocumentFragment | null;
   current = source;
   try {
@@ -215,7 +220,7 @@ export function renderLessonHtml(md: string, source?: LessonSource): string {
   const box = document.createElement("div");
   if (frag) {
     placeImages(frag, source);
-    placeMath(frag, math);
+    placeMath(frag, math, tag);
     box.append(frag);
   }
   // KaTeX's output goes in where placeMath marked a formula (a mark the author's text cannot make:

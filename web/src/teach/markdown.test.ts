@@ -3,12 +3,15 @@ import { markdownParts, placeholder, placeholdersAsSource, protectMath, splitPla
 
 describe("protectMath", () => {
   it("cuts out inline and display math", () => {
-    const r = protectMath("Snell: $n_{in}\\sin\\theta_{in}$ and\n\n$$\\beta = \\frac{n_{in}}{n_{out}}$$\n");
+    const r = protectMath(
+      "Snell: $n_{in}\\sin\\theta_{in}$ and\n\n$$\\beta = \\frac{n_{in}}{n_{out}}$$\n",
+      "T",
+    );
     expect(r.math).toEqual([
       { tex: "n_{in}\\sin\\theta_{in}", display: false },
       { tex: "\\beta = \\frac{n_{in}}{n_{out}}", display: true },
     ]);
-    expect(r.text).toBe(`Snell: ${placeholder(0)} and\n\n${placeholder(1)}\n`);
+    expect(r.text).toBe(`Snell: ${placeholder(0, "T")} and\n\n${placeholder(1, "T")}\n`);
   });
 
   it("leaves code spans, fenced blocks, escaped and lone dollars alone", () => {
@@ -22,9 +25,9 @@ describe("protectMath", () => {
 
   it("multi-line display math and underscores survive Markdown", () => {
     const md = "$$a_1 *b* _c_\n  + d_2$$";
-    const { html, math } = markdownParts(md);
+    const { html, math, tag } = markdownParts(md);
     expect(math).toEqual([{ tex: "a_1 *b* _c_\n  + d_2", display: true }]);
-    expect(html).toBe(`<p>${placeholder(0)}</p>\n`);
+    expect(html).toBe(`<p>${placeholder(0, tag)}</p>\n`);
   });
 
   it("an inline formula does not cross a blank line", () => {
@@ -34,39 +37,38 @@ describe("protectMath", () => {
 
 describe("markdownParts / splitPlaceholders", () => {
   it("renders Markdown around the math", () => {
-    const { html } = markdownParts("# Title\n\n**bold** $x^2$ `code`\n\n- item");
+    const { html, tag } = markdownParts("# Title\n\n**bold** $x^2$ `code`\n\n- item");
     expect(html).toContain("<h1>Title</h1>");
-    expect(html).toContain(`<strong>bold</strong> ${placeholder(0)} <code>code</code>`);
+    expect(html).toContain(`<strong>bold</strong> ${placeholder(0, tag)} <code>code</code>`);
     expect(html).toContain("<li>item</li>");
   });
+  it("each text gets a tag of its own, so a text cannot imitate its placeholders", () => {
+    const a = markdownParts("$x$").tag;
+    const b = markdownParts("$x$").tag;
+    expect(a).toMatch(/^[A-Z]{12}$/);
+    expect(a).not.toBe(b);
+  });
   it("cuts a text at its placeholders", () => {
-    expect(splitPlaceholders(`a ${placeholder(0)} b ${placeholder(1)}`, 2, new Set())).toEqual([
-      "a ",
-      0,
-      " b ",
-      1,
+    const P = (i: number) => placeholder(i, "T");
+    expect(splitPlaceholders(`a ${P(0)} b ${P(1)}`, "T", 2, new Set())).toEqual(["a ", 0, " b ", 1]);
+    // another tag's (an imitation) is text
+    expect(splitPlaceholders(`a ${placeholder(0, "U")}`, "T", 1, new Set())).toEqual([
+      `a ${placeholder(0, "U")}`,
     ]);
   });
-  it("places each formula once, and only the text's own: a typed placeholder stays text", () => {
-    // a text of one formula and 10,000 copies of its placeholder typesets it once, not 10,001 times
-    const md = `$x^2$ ${placeholder(0).repeat(3)} ${placeholder(7)}`;
-    const { html, math } = markdownParts(md);
-    expect(math.length).toBe(1);
-    const parts = splitPlaceholders(html, math.length, new Set());
-    expect(parts.filter((p) => typeof p === "number")).toEqual([0]);
-    expect(parts.join("")).toContain(`${placeholder(0).repeat(3)} ${placeholder(7)}`);
-    // and once across the text's nodes
+  it("places each formula once", () => {
+    const P = placeholder(0, "T");
     const used = new Set<number>();
-    expect(splitPlaceholders(placeholder(0), 1, used)).toEqual([0]);
-    expect(splitPlaceholders(placeholder(0), 1, used)).toEqual([placeholder(0)]);
+    expect(splitPlaceholders(`${P} ${P}`, "T", 1, used)).toEqual([0, ` ${P}`]);
+    expect(splitPlaceholders(P, "T", 1, used)).toEqual([P]);
+    expect(splitPlaceholders(placeholder(7, "T"), "T", 1, new Set())).toEqual([placeholder(7, "T")]);
   });
-  it("a placeholder in an attribute becomes its formula's source; unknown ones are kept", () => {
+  it("a placeholder in an attribute or code becomes its formula's source; unknown ones are kept", () => {
     const math = [
       { tex: "x", display: false },
       { tex: "y", display: true },
     ];
-    expect(placeholdersAsSource(`t ${placeholder(0)} ${placeholder(1)} ${placeholder(3)}`, math)).toBe(
-      `t $x$ $$y$$ ${placeholder(3)}`,
-    );
+    const P = (i: number) => placeholder(i, "T");
+    expect(placeholdersAsSource(`t ${P(0)} ${P(1)} ${P(3)}`, "T", math)).toBe(`t $x$ $$y$$ ${P(3)}`);
   });
 });

@@ -8,16 +8,26 @@ export interface MathPiece {
   display: boolean;
 }
 
-/** A placeholder token that Markdown leaves alone (letters and digits only). */
-export const placeholder = (i: number): string => `KATEXMATHPLACEHOLDER${i}X`;
-const PLACEHOLDER_RE = /KATEXMATHPLACEHOLDER(\d+)X/g;
+/**
+ * A formula's placeholder: a token Markdown leaves alone (letters and digits only), with a tag made
+ * afresh for each text (`newTag`), so no text can imitate it — typed, or made up of entities and
+ * comments that the sanitizer removes.
+ */
+export const placeholder = (i: number, tag: string): string => `KATEXMATH${tag}P${i}X`;
+const placeholders = (tag: string) => new RegExp(`KATEXMATH${tag}P(\\d+)X`, "g");
+
+/** A fresh tag: 12 random capital letters (the page's and the parser worker's crypto). */
+export function newTag(): string {
+  const bytes = crypto.getRandomValues(new Uint8Array(12));
+  return String.fromCharCode(...[...bytes].map((b) => 65 + (b % 26)));
+}
 
 /**
  * Replaces `$$…$$` (display) and `$…$` (inline) math outside code spans and fenced code blocks with
  * placeholders. `\$` is a literal dollar. Inline math must not start or end with a space and must
  * not span a blank line; an unclosed `$` is left as text.
  */
-export function protectMath(md: string): { text: string; math: MathPiece[] } {
+export function protectMath(md: string, tag = newTag()): { text: string; math: MathPiece[]; tag: string } {
   const math: MathPiece[] = [];
   let out = "";
   let i = 0;
@@ -57,7 +67,7 @@ export function protectMath(md: string): { text: string; math: MathPiece[] } {
       const close = md.indexOf("$$", i + 2);
       if (close !== -1) {
         math.push({ tex: md.slice(i + 2, close).trim(), display: true });
-        out += placeholder(math.length - 1);
+        out += placeholder(math.length - 1, tag);
         i = close + 2;
         continue;
       }
@@ -81,7 +91,7 @@ export function protectMath(md: string): { text: string; math: MathPiece[] } {
         }
         if (found !== -1) {
           math.push({ tex: md.slice(i + 1, found), display: false });
-          out += placeholder(math.length - 1);
+          out += placeholder(math.length - 1, tag);
           i = found + 1;
           continue;
         }
@@ -90,19 +100,23 @@ export function protectMath(md: string): { text: string; math: MathPiece[] } {
     out += c;
     i++;
   }
-  return { text: out, math };
+  return { text: out, math, tag };
 }
 
 /**
- * A text node's text cut at its formula placeholders: strings, and the indices of the formulas that
- * go between them. Each formula goes in once (`used` holds those placed already), and only one of
- * `count`: a placeholder the author typed (or made up from entities or comments) for a formula that
- * is not theirs, or for one placed already, stays text, so a text cannot typeset a formula twice.
+ * A text node's text cut at its formula placeholders (of `tag`): strings, and the indices of the
+ * formulas that go between them. Each formula goes in once (`used` holds those placed already),
+ * and only one of `count`, so a text cannot typeset a formula twice (nor could it imitate the tag).
  */
-export function splitPlaceholders(text: string, count: number, used: Set<number>): (string | number)[] {
+export function splitPlaceholders(
+  text: string,
+  tag: string,
+  count: number,
+  used: Set<number>,
+): (string | number)[] {
   const out: (string | number)[] = [];
   let last = 0;
-  for (const m of text.matchAll(PLACEHOLDER_RE)) {
+  for (const m of text.matchAll(placeholders(tag))) {
     const i = Number(m[1]);
     if (!(i < count) || used.has(i)) continue;
     used.add(i);
@@ -114,9 +128,12 @@ export function splitPlaceholders(text: string, count: number, used: Set<number>
   return out;
 }
 
-/** `text` with every placeholder replaced by its formula's TeX source (for attributes: a link's title). */
-export function placeholdersAsSource(text: string, math: readonly MathPiece[]): string {
-  return text.replace(PLACEHOLDER_RE, (whole, d: string) => {
+/**
+ * `text` with every placeholder (of `tag`) replaced by its formula's TeX source: for attributes (a
+ * link's title) and code, where a formula is not typeset.
+ */
+export function placeholdersAsSource(text: string, tag: string, math: readonly MathPiece[]): string {
+  return text.replace(placeholders(tag), (whole, d: string) => {
     const m = math[Number(d)];
     return m ? (m.display ? `$$${m.tex}$$` : `$${m.tex}$`) : whole;
   });
@@ -128,6 +145,8 @@ const marked = new Marked({ gfm: true, breaks: false, async: false });
 export interface MarkdownParts {
   html: string;
   math: MathPiece[];
+  /** The placeholders' tag (`placeholder`). */
+  tag: string;
   /**
    * Each formula typeset (typeset.ts), when that was done off the page's thread with the parse (a
    * lesson pack's text: markdownWorker.ts); absent, the page typesets them.
@@ -137,6 +156,6 @@ export interface MarkdownParts {
 
 /** Markdown → HTML with the math still as placeholders (to sanitize before the math goes back in). */
 export function markdownParts(md: string): MarkdownParts {
-  const { text, math } = protectMath(md);
-  return { html: marked.parse(text, { async: false }) as string, math };
+  const { text, math, tag } = protectMath(md);
+  return { html: marked.parse(text, { async: false }) as string, math, tag };
 }

@@ -50,9 +50,11 @@ export function parseMarkdownOffThread(
       () => fail(`the parser of its Markdown did not start within ${PARSER_START_MS / 1000} s`),
       PARSER_START_MS,
     );
+    let started = false;
     worker.onmessage = (ev: MessageEvent<Reply>) => {
       const r = ev.data;
       if (r.type === "ready") {
+        started = true;
         clearTimeout(timer);
         timer = setTimeout(
           () =>
@@ -69,8 +71,14 @@ export function parseMarkdownOffThread(
     };
     worker.onerror = (ev) => {
       ev.preventDefault();
-      fail(markdownError(ev.message || "the parser's worker failed"));
+      // before it said ready, its script did not load or run: not the text's fault
+      fail(
+        started
+          ? markdownError(ev.message || "the parser's worker failed")
+          : `the parser of its Markdown could not start (${ev.message || "its script did not load"})`,
+      );
     };
+    worker.onmessageerror = () => fail("the parsed text could not be handed back to the page");
     worker.postMessage({ md, maxFormulas } satisfies ParseRequest);
   });
 }

@@ -47,7 +47,7 @@ export const PAGE_KEYS: readonly [string[], string][] = [
   [["F"], "focus mode (the path to the selected ray and its children) / every ray"],
   [["D"], "draw rays down to the next tree depth (Shift+D: the previous)"],
   [["P"], "presenter mode on / off"],
-  [["T"], "presenter mode: show / hide the ray tree and the inspection view"],
+  [["T"], "presenter mode, 1000 px and wider: show / hide the ray tree and the inspection view"],
   [
     ["B", "."],
     "presenter mode: black the screen out, as a clicker's blank button does (any key or a click brings it back; step back with , or PgUp)",
@@ -64,6 +64,16 @@ const PRESENTER_KEYS: Partial<Record<Action, string>> = {
   next: "N, Page Down, → or Space",
   back: "comma, Page Up or ←",
   stop: "no key in presenter mode: Esc there keeps the step",
+};
+/** The same as `aria-keyshortcuts` values (the others keep the page's key). */
+const PRESENTER_ARIA_KEYS: Record<Action, string> = {
+  next: "N PageDown ArrowRight Space",
+  back: ", PageUp ArrowLeft",
+  over: "O",
+  out: "U",
+  end: "E",
+  restart: "R",
+  stop: "",
 };
 
 const LABELS: Record<Action, string> = {
@@ -368,6 +378,10 @@ export class Stepper {
     for (const [a, b] of this.buttons) {
       const what = SHORTCUTS.find((s) => s[0] === a)?.[2] ?? a;
       b.title = `${what} (${(on && PRESENTER_KEYS[a]) || b.dataset.keys})`;
+      // the keys a screen reader announces: presenter mode's own (none for Stop there)
+      const keys = on ? PRESENTER_ARIA_KEYS[a] : b.dataset.keys;
+      if (keys) b.setAttribute("aria-keyshortcuts", keys);
+      else b.removeAttribute("aria-keyshortcuts");
     }
   }
 
