@@ -1,7 +1,8 @@
 // A lesson pack's Markdown parsed and its formulas typeset off the page's thread, within a deadline
 // (docs/authoring.md): a worker of its own per lesson text, ended when the deadline passes, so a
 // text that takes marked or KaTeX tens of seconds (a run of "_a" within the 256 KB limit) withholds
-// its lesson with the reason instead of freezing the tab. The page's own lessons are parsed in place (they are the build's).
+// its lesson with the reason instead of freezing the tab. The page's own lessons are parsed in
+// place (they are the build's).
 import type { MarkdownParts } from "./markdown";
 import type { ParseRequest } from "./markdownWorker";
 
