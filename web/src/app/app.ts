@@ -10,7 +10,15 @@ import type { InspectHost, InspectState } from "../inspect/host";
 import { flatten } from "../inspect/treeText";
 import { type LabState, labParams, parseLabState, withParams } from "../labs/labState";
 import { Store } from "../lib/store";
-import { emptyState, optionsJsonOf, serializeState, tracerOptions, type UrlState } from "../lib/urlState";
+import {
+  emptyState,
+  insideImage,
+  linkPixelOutside,
+  optionsJsonOf,
+  serializeState,
+  tracerOptions,
+  type UrlState,
+} from "../lib/urlState";
 import { RenderPool } from "../render/pool";
 import type { WorkerLike } from "../render/protocol";
 import { simdPreference, workerName } from "../render/simd";
@@ -333,20 +341,15 @@ export class App implements InspectHost, TeachHost, ViewsHost {
     // the lesson's with a link's smaller scene) is said in the tree's place.
     const p = this.view.pixel;
     let outside: string | null = null;
-    const inside = (q: readonly [number, number]) => q[0] < info.camera.width && q[1] < info.camera.height;
-    if (p && !inside(p)) {
-      const size = `${info.camera.width}×${info.camera.height}`;
-      // the link's pixel falls back to the scene's own (the lesson's, or an epsilon-lab preset's), as
-      // a pixel= that does not parse does
-      const own = this.ownPixel;
-      const fallback = fromLink && own && inside(own) ? own : null;
-      if (fromLink)
-        this.addUrlProblem(
-          `pixel=${p.join(",")}: outside the ${size} image${fallback ? `; showing the ${this.state.preset ? "scene's" : "lesson's"} pixel ${fallback.join(",")}` : ""}`,
-        );
-      else
-        outside = `The selected pixel ${p.join(",")} is outside this scene's ${size} image: select a pixel.`;
-      this.setView({ pixel: fallback ? [fallback[0], fallback[1]] : null });
+    if (p && !insideImage(p, info.camera)) {
+      if (fromLink) {
+        const r = linkPixelOutside(p, info.camera, this.ownPixel, this.state.preset ? "scene's" : "lesson's");
+        this.addUrlProblem(r.problem);
+        this.setView({ pixel: r.pixel });
+      } else {
+        outside = `The selected pixel ${p.join(",")} is outside this scene's ${info.camera.width}×${info.camera.height} image: select a pixel.`;
+        this.setView({ pixel: null });
+      }
     }
     // The selected pixel's trace is posted before the panels see the scene: the inspection view
     // starts its first frame on the same click worker when they do, and a worker answers in the

@@ -174,3 +174,26 @@ export function tracerOptions(state: UrlState): TracerOptions {
 
 /** The view's tracer options as the workers receive them (equal strings, equal options). */
 export const optionsJsonOf = (view: UrlState): string => JSON.stringify(tracerOptions(view));
+
+/** Whether pixel `p` lies in an image of `camera`'s size. */
+export const insideImage = (p: readonly number[], camera: { width: number; height: number }): boolean =>
+  (p[0] ?? 0) < camera.width && (p[1] ?? 0) < camera.height;
+
+/**
+ * A link's pixel= that lies outside the scene's image: it falls back to the scene's own pixel
+ * (`own`, named `ownName`: the lesson's, a preset's), as a pixel= that does not parse does, when
+ * that one is inside; `problem` says so for the list of what the link had that was ignored.
+ */
+export function linkPixelOutside(
+  p: readonly [number, number],
+  camera: { width: number; height: number },
+  own: readonly [number, number] | null,
+  ownName: string,
+): { pixel: [number, number] | null; problem: string } {
+  const fallback = own && insideImage(own, camera) ? own : null;
+  const showing = fallback ? `; showing the ${ownName} pixel ${fallback.join(",")}` : "";
+  return {
+    pixel: fallback ? [fallback[0], fallback[1]] : null,
+    problem: `pixel=${p.join(",")}: outside the ${camera.width}×${camera.height} image${showing}`,
+  };
+}

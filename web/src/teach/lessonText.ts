@@ -9,8 +9,8 @@
 //     pack was loaded (pack.ts) and inlined as data: URLs — any other image is replaced by a note;
 //  2. the formulas are typeset by KaTeX from their TeX (trust: false, so no \href, \url or HTML
 //     extensions; a pack's off the page's thread, with its parse) into the placeholders that are
-//     text outside code, each formula once (placeMath); a placeholder in code or an attribute becomes the
-//     formula's TeX source;
+//     text outside code, each formula once (placeMath); a placeholder in code or an attribute
+//     becomes the formula's TeX source;
 //  3. the whole is sanitized again with KaTeX's needs (its classes, inline styles and MathML).
 import DOMPurify from "dompurify";
 import "katex/dist/katex.min.css";

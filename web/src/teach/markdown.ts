@@ -8,6 +8,9 @@ export interface MathPiece {
   display: boolean;
 }
 
+/** A formula as its author wrote it, with its dollars (shown where it is not typeset). */
+export const mathSource = (m: MathPiece): string => (m.display ? `$$${m.tex}$$` : `$${m.tex}$`);
+
 /**
  * A formula's placeholder: a token Markdown leaves alone (letters and digits only), with a tag made
  * afresh for each text (`newTag`), so no text can imitate it — typed, or made up of entities and
@@ -135,7 +138,7 @@ export function splitPlaceholders(
 export function placeholdersAsSource(text: string, tag: string, math: readonly MathPiece[]): string {
   return text.replace(placeholders(tag), (whole, d: string) => {
     const m = math[Number(d)];
-    return m ? (m.display ? `$$${m.tex}$$` : `$${m.tex}$`) : whole;
+    return m ? mathSource(m) : whole;
   });
 }
 

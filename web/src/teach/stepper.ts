@@ -57,23 +57,13 @@ export const PAGE_KEYS: readonly [string[], string][] = [
 type Action = "next" | "back" | "over" | "out" | "end" | "restart" | "stop";
 
 /**
- * The keys a button's title names in presenter mode, where they differ (presenter.ts: B and "."
- * black the screen out, Esc keeps the step); a clicker's keys step there too.
+ * A button's keys in presenter mode, where they differ (presenter.ts: B and "." black the screen
+ * out, Esc keeps the step; a clicker's keys step): its title's words and its `aria-keyshortcuts`.
  */
-const PRESENTER_KEYS: Partial<Record<Action, string>> = {
-  next: "N, Page Down, → or Space",
-  back: "comma, Page Up or ←",
-  stop: "no key in presenter mode: Esc there keeps the step",
-};
-/** The same as `aria-keyshortcuts` values (the others keep the page's key). */
-const PRESENTER_ARIA_KEYS: Record<Action, string> = {
-  next: "N PageDown ArrowRight Space",
-  back: ", PageUp ArrowLeft",
-  over: "O",
-  out: "U",
-  end: "E",
-  restart: "R",
-  stop: "",
+const PRESENTER_KEYS: Partial<Record<Action, { title: string; aria: string }>> = {
+  next: { title: "N, Page Down, → or Space", aria: "N PageDown ArrowRight Space" },
+  back: { title: "comma, Page Up or ←", aria: ", PageUp ArrowLeft" },
+  stop: { title: "no key in presenter mode: Esc there keeps the step", aria: "" },
 };
 
 const LABELS: Record<Action, string> = {
@@ -377,9 +367,10 @@ export class Stepper {
   presenterKeys(on: boolean): void {
     for (const [a, b] of this.buttons) {
       const what = SHORTCUTS.find((s) => s[0] === a)?.[2] ?? a;
-      b.title = `${what} (${(on && PRESENTER_KEYS[a]) || b.dataset.keys})`;
+      const own = on ? PRESENTER_KEYS[a] : undefined;
+      b.title = `${what} (${own?.title ?? b.dataset.keys})`;
       // the keys a screen reader announces: presenter mode's own (none for Stop there)
-      const keys = on ? PRESENTER_ARIA_KEYS[a] : b.dataset.keys;
+      const keys = own ? own.aria : b.dataset.keys;
       if (keys) b.setAttribute("aria-keyshortcuts", keys);
       else b.removeAttribute("aria-keyshortcuts");
     }

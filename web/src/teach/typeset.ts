@@ -2,7 +2,7 @@
 // the lesson-pack parser's worker (markdownWorker.ts), so it needs no DOM. The result is still
 // sanitized with the rest of the lesson text (lessonText.ts).
 import katex from "katex";
-import type { MathPiece } from "./markdown";
+import { type MathPiece, mathSource } from "./markdown";
 
 const escapeHtml = (s: string): string => s.replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);
 
@@ -20,7 +20,7 @@ export function typeset(m: MathPiece): string {
   } catch (e) {
     // throwOnError covers TeX errors, not the engine's own (a formula nested 20,000 braces deep
     // overflows KaTeX's stack): the formula is shown as its source, with why
-    const source = m.display ? `$$${m.tex}$$` : `$${m.tex}$`;
+    const source = mathSource(m);
     const why = `this formula could not be typeset: ${(e as Error).message}`;
     return `<span class="lesson-math-error" title="${escapeHtml(why)}">${escapeHtml(source)}</span>`;
   }

@@ -12,7 +12,7 @@ import { drawTree } from "../../inspect/draw";
 import { drawOptions, type RayFocus } from "../../inspect/overlay";
 import { flatten } from "../../inspect/treeText";
 import { withParams } from "../../labs/labState";
-import { parseState, serializeState, tracerOptions } from "../../lib/urlState";
+import { insideImage, linkPixelOutside, parseState, serializeState, tracerOptions } from "../../lib/urlState";
 import { renderFrame } from "../../render/frame";
 import { RenderPool } from "../../render/pool";
 import type { WorkerLike } from "../../render/protocol";
@@ -251,19 +251,19 @@ async function start(): Promise<void> {
   const cam = info.camera;
   imageCanvas.width = cam.width;
   imageCanvas.height = cam.height;
-  const inside = (q: readonly number[]) => (q[0] ?? 0) < cam.width && (q[1] ?? 0) < cam.height;
-  if (state.pixel && !inside(state.pixel)) {
-    // the link's own pixel (it falls back to the lesson's, as one that does not parse does), or
-    // the lesson's (a link's #scene= may have a smaller camera)
-    const size = `${cam.width}×${cam.height}`;
-    const fallback =
-      parsed.state.pixel !== null && lesson.pixel && inside(lesson.pixel) ? lesson.pixel : null;
-    linkProblems.push(
-      parsed.state.pixel !== null
-        ? `pixel=${state.pixel.join(",")}: outside the ${size} image${fallback ? `; showing the lesson's pixel ${fallback.join(",")}` : ""}`
-        : `the lesson's pixel ${state.pixel.join(",")}: outside the link's scene's ${size} image`,
-    );
-    state.pixel = fallback ? [fallback[0], fallback[1]] : null;
+  if (state.pixel && !insideImage(state.pixel, cam)) {
+    // the link's own pixel (it falls back to the lesson's), or the lesson's (a link's #scene= may
+    // have a smaller camera)
+    if (parsed.state.pixel !== null) {
+      const r = linkPixelOutside(state.pixel, cam, lesson.pixel, "lesson's");
+      linkProblems.push(r.problem);
+      state.pixel = r.pixel;
+    } else {
+      linkProblems.push(
+        `the lesson's pixel ${state.pixel.join(",")}: outside the link's scene's ${cam.width}×${cam.height} image`,
+      );
+      state.pixel = null;
+    }
     writeUrl();
   }
   if (linkProblems.length) showLinkProblems();
